@@ -1,0 +1,124 @@
+// The millsim command line: run a scenario, describe what it builds, print the input reference.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "millsim/config/config.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/sim/scenario.hpp"
+#include "millsim/sim/simulation.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void print_info(const millsim::sim::Simulation& sim) {
+  const auto& i = sim.info();
+  const auto& s = sim.scenario();
+  fmt::print("scenario            {}\n", s.source.string());
+  fmt::print("mill                D = {:.4g} m, L = {:.4g} m, {} lifters, {} wall triangles\n",
+             s.drum.inner_diameter_m, s.drum.length_m, s.liner_stl.empty() ? s.drum.lifters.count : 0,
+             i.wall_triangles);
+  fmt::print("charge              {} balls, {:.4g} kg, d = {:.4g}..{:.4g} m (mean {:.4g} m)\n", i.balls,
+             i.ball_mass_kg, i.diameter_min_m, i.diameter_max_m, i.diameter_mean_m);
+  fmt::print("filling             J = {:.4f} (bed porosity {:.2f})\n", i.filling_fraction,
+             s.charge.bed_porosity);
+  fmt::print("critical speed      {:.2f} rpm ({})\n", i.critical_speed_rpm, s.drive.critical_speed_basis);
+  fmt::print("speed               {:.2f} rpm = {:.1f} % of critical\n", i.speed_rpm,
+             100.0 * i.speed_rpm / i.critical_speed_rpm);
+  fmt::print("contact time        {:.3g} s at {:.3g} m/s (stiffest pair, Hertz)\n", i.contact_time_s,
+             i.reference_speed_m_s);
+  fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s, i.contact_time_s / i.dt_s);
+  fmt::print("steps               {} to t = {:.3g} s\n", i.steps, s.end_time_s);
+  fmt::print("estimated cost      {:.3g} ball-steps, about {:.0f} s on {} thread(s)\n",
+             static_cast<double>(i.steps) * static_cast<double>(i.balls), i.estimated_wall_time_s,
+             s.threads > 0 ? s.threads : millsim::thread_count());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"millsim: simulator of tumbling (ball) mills: DEM charge, rotating mill, torque "
+               "processed like the laboratory experiment"};
+  app.set_version_flag("--version", std::string("millsim ") + MILLSIM_VERSION);
+  app.require_subcommand(1);
+
+  std::string case_file;
+  std::string out_dir;
+  int threads = 0;
+  double end_time = 0.0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "Run a scenario and write its results into a run folder");
+  run->add_option("case", case_file, "Scenario file (TOML)")->required();
+  run->add_option("--out", out_dir, "Run folder (default: output.directory, or runs/<case name>)");
+  run->add_option("--threads", threads, "OpenMP threads (default: run.threads, or all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--end-time", end_time, "Simulated end time in s (overrides run.end_time_s)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
+  run->add_flag("--quiet", quiet, "No progress output");
+
+  auto* info = app.add_subcommand("info", "Print what a scenario builds, without running it");
+  info->add_option("case", case_file, "Scenario file (TOML)")->required();
+  info->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
+
+  auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : millsim::kExitInputError;
+  }
+
+  try {
+    if (*keys) {
+      std::cout << millsim::config::scenario_schema().markdown();
+      return millsim::kExitOk;
+    }
+    if (end_time > 0.0) sets.push_back(fmt::format("run.end_time_s={:.17g}", end_time));
+    const millsim::config::Config cfg = millsim::config::load_config(case_file, sets);
+    millsim::sim::Scenario scenario = millsim::sim::build_scenario(cfg);
+    if (threads > 0) scenario.threads = threads;
+    millsim::set_thread_count(scenario.threads);
+    if (!out_dir.empty()) scenario.output.directory = out_dir;
+    millsim::sim::Simulation sim(std::move(scenario));
+    if (*info) {
+      print_info(sim);
+      return millsim::kExitOk;
+    }
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    if (!quiet) print_info(sim);
+    millsim::sim::RunOptions options;
+    options.out_dir = sim.scenario().output.directory;
+    options.progress = !quiet;
+    options.stop_requested = &g_stop;
+    const auto summary = sim.run(options);
+    std::cout << summary.dump(2) << "\n";
+    std::cout << "results in " << options.out_dir.string() << "\n";
+    if (!summary.value("completed", false)) {
+      std::cerr << "millsim: interrupted; every file written so far is complete (summary.json has "
+                   "\"completed\": false)\n";
+      return millsim::kExitInterrupted;
+    }
+    return millsim::kExitOk;
+  } catch (const millsim::InputError& e) {
+    std::cerr << "millsim: input error: " << e.what() << "\n";
+    return millsim::kExitInputError;
+  } catch (const millsim::InstabilityError& e) {
+    std::cerr << "millsim: the run became unstable: " << e.what() << "\n";
+    return millsim::kExitInstability;
+  } catch (const std::exception& e) {
+    std::cerr << "millsim: error: " << e.what() << "\n";
+    return millsim::kExitRuntimeError;
+  }
+}

@@ -1,0 +1,14 @@
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(BENCH_SOURCES)
+  add_executable(millsim_bench ${BENCH_SOURCES})
+  target_compile_options(millsim_bench PRIVATE ${MILLSIM_WARNINGS})
+  target_link_libraries(millsim_bench PRIVATE millsim_lib benchmark::benchmark)
+  target_compile_definitions(millsim_bench PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# Side-by-side comparison with LIGGGHTS 3.8 (bench/liggghts/compare.sh): exports a settled
+# scenario for LIGGGHTS and runs the millsim side from the same state.
+add_executable(millsim_export_liggghts ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/export_liggghts.cpp)
+target_compile_options(millsim_export_liggghts PRIVATE ${MILLSIM_WARNINGS})
+target_link_libraries(millsim_export_liggghts PRIVATE millsim_lib CLI11::CLI11)

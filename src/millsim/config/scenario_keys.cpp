@@ -1,0 +1,229 @@
+// Every key of a millsim scenario file, documented where it is defined.
+#include <limits>
+
+#include "millsim/config/schema.hpp"
+
+namespace millsim::config {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+KeySpec real(std::string key, std::string def, std::string unit, double min, double max,
+             std::string doc, bool min_excl = false, bool max_excl = false) {
+  KeySpec s;
+  s.key = std::move(key);
+  s.type = KeyType::real;
+  s.default_text = std::move(def);
+  s.unit = std::move(unit);
+  s.min = min;
+  s.max = max;
+  s.min_exclusive = min_excl;
+  s.max_exclusive = max_excl;
+  s.doc = std::move(doc);
+  return s;
+}
+
+KeySpec positive(std::string key, std::string def, std::string unit, double max, std::string doc) {
+  return real(std::move(key), std::move(def), std::move(unit), 0.0, max, std::move(doc), true);
+}
+
+KeySpec integer(std::string key, std::string def, double min, double max, std::string doc) {
+  KeySpec s = real(std::move(key), std::move(def), "-", min, max, std::move(doc));
+  s.type = KeyType::integer;
+  return s;
+}
+
+KeySpec boolean(std::string key, std::string def, std::string doc) {
+  KeySpec s;
+  s.key = std::move(key);
+  s.type = KeyType::boolean;
+  s.default_text = std::move(def);
+  s.unit = "-";
+  s.doc = std::move(doc);
+  return s;
+}
+
+KeySpec text(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
+  KeySpec s;
+  s.key = std::move(key);
+  s.type = KeyType::string;
+  s.default_text = std::move(def);
+  s.unit = "-";
+  s.choices = std::move(choices);
+  s.doc = std::move(doc);
+  return s;
+}
+
+void add_material(Schema& s, const std::string& section, const std::string& what) {
+  s.add(positive(section + ".density_kg_m3", "7800", "kg/m³", 1e5, "Density of the " + what + "."));
+  s.add(positive(section + ".youngs_modulus_Pa", "200e9", "Pa", 1e13,
+                 "Young's modulus of the " + what + "."));
+  s.add(real(section + ".poisson_ratio", "0.3", "-", -1.0, 0.5,
+             "Poisson's ratio of the " + what + ".", true, true));
+}
+
+void add_pair(Schema& s, const std::string& section, const std::string& what) {
+  s.add(real(section + ".restitution", "0.5", "-", 0.0, 1.0,
+             "Normal coefficient of restitution of " + what +
+                 " collisions; realised exactly at any impact speed (see docs/theory.md).",
+             true));
+  s.add(real(section + ".sliding_friction", "0.3", "-", 0.0, 10.0,
+             "Coulomb sliding friction coefficient μ of " + what + " contacts."));
+  s.add(real(section + ".rolling_friction", "0.0", "-", 0.0, 1.0,
+             "Rolling friction coefficient μ_r of " + what +
+                 " contacts: limiting rolling moment μ_r R* F_n (EPSD law). 0 disables rolling "
+                 "resistance."));
+  s.add(real(section + ".rolling_damping", "0.0", "-", 0.0, 10.0,
+             "Viscous damping ratio of the EPSD rolling spring of " + what +
+                 " contacts (Ai et al. 2011, η_r)."));
+}
+
+Schema build() {
+  Schema s;
+  // [run]
+  s.add(positive("run.end_time_s", "5.0", "s", 1e6, "Simulated time at which the run ends."));
+  s.add(integer("run.seed", "1", 0, 2147483647,
+                "Seed of the random generator (ball sizes, placement jitter)."));
+  s.add(integer("run.threads", "0", 0, 1024,
+                "OpenMP threads; 0 uses the OpenMP default (all cores, or OMP_NUM_THREADS). "
+                "`--threads` overrides it."));
+
+  // [mill]
+  s.add(real("mill.inner_diameter_m", "0.300", "m", 0.02, 20.0,
+             "Inner diameter D of the drum shell (the lifters stand inside it)."));
+  s.add(real("mill.length_m", "0.450", "m", 0.01, 50.0, "Inner length L of the drum."));
+  s.add(boolean("mill.end_walls", "true", "Close the drum with flat end walls at z = 0 and z = L."));
+  s.add(real("mill.facet_angle_deg", "1.0", "deg", 0.1, 10.0,
+             "Angle subtended by one facet of the triangulated shell (smaller is smoother)."));
+  s.add(text("mill.liner_stl", "\"\"", {},
+             "Custom liner (shell and lifters) from an STL file, binary or ASCII, path relative to "
+             "the scenario file. Replaces the parametric shell and lifters; end walls still "
+             "follow `end_walls`. Facet normals must point into the mill. Empty: parametric."));
+  s.add(positive("mill.liner_stl_unit_m", "1.0", "m", 1e3,
+                 "Length of one STL unit in metres (0.001 for a file in millimetres)."));
+  s.add(integer("mill.lifters.count", "4", 0, 720, "Number of equally spaced lifter bars."));
+  s.add(text("mill.lifters.profile", "\"rectangular\"", {"rectangular", "trapezoidal"},
+             "Cross-section of the lifters."));
+  s.add(real("mill.lifters.height_m", "0.012", "m", 0.0, 10.0,
+             "Lifter height above the shell (radial).", true));
+  s.add(real("mill.lifters.width_m", "0.012", "m", 0.0, 10.0,
+             "Lifter width at its base on the shell.", true));
+  s.add(real("mill.lifters.face_angle_deg", "0.0", "deg", 0.0, 80.0,
+             "Trapezoidal lifters: angle of each side face from the radial direction.", false,
+             true));
+  s.add(real("mill.lifters.first_angle_deg", "0.0", "deg", -360.0, 360.0,
+             "Angular position of the first lifter's centre line at t = 0, about +z from +x."));
+  add_material(s, "mill.material", "liner and lifters");
+
+  // [drive]
+  s.add(real("drive.speed_rpm", "", "rpm", 0.0, 1000.0,
+             "Mill speed. Give this or `fraction_of_critical`, not both."));
+  s.add(real("drive.fraction_of_critical", "", "-", 0.0, 3.0,
+             "Mill speed as a fraction of the critical speed. Used when `speed_rpm` is unset; "
+             "0.75 if neither is given."));
+  s.add(text("drive.critical_speed_basis", "\"mill_diameter\"", {"mill_diameter", "ball_centre"},
+             "`mill_diameter`: N_c = (60/2π)√(2g/D) ≈ 42.3/√D rpm, the definition of the reference "
+             "experiment (77 rpm for D = 0.3 m); `ball_centre`: √(2g/(D − d)) with d the mean "
+             "ball diameter."));
+  s.add(real("drive.start_time_s", "0.4", "s", 0.0, 1e6,
+             "The mill stands still until this time while the charge settles under gravity."));
+  s.add(real("drive.ramp_time_s", "0.2", "s", 0.0, 1e6,
+             "Time over which the speed rises linearly from 0 to the set speed."));
+
+  // [balls] and [charge]
+  add_material(s, "balls", "grinding balls");
+  s.add(real("charge.filling_fraction", "0.30", "-", 0.0, 0.6,
+             "Bed filling J: volume of the ball bed, voids included, over the drum volume πD²L/4. "
+             "Ball count N = round(J (1 − porosity) πD²L/4 / V_ball). Ignored for "
+             "`size_distribution = \"list\"`.",
+             true));
+  s.add(real("charge.bed_porosity", "0.4", "-", 0.2, 0.8, "Void fraction of the ball bed at rest."));
+  s.add(text("charge.size_distribution", "\"mono\"", {"mono", "uniform", "list"},
+             "`mono`: all balls of `diameter_m`; `uniform`: diameters uniformly distributed in "
+             "[`diameter_min_m`, `diameter_max_m`] by number; `list`: exactly `counts[i]` balls of "
+             "`sizes_m[i]`."));
+  s.add(positive("charge.diameter_m", "0.020", "m", 10.0, "Ball diameter of a `mono` charge."));
+  s.add(positive("charge.diameter_min_m", "", "m", 10.0, "Smallest diameter of a `uniform` charge."));
+  s.add(positive("charge.diameter_max_m", "", "m", 10.0, "Largest diameter of a `uniform` charge."));
+  {
+    KeySpec k = positive("charge.sizes_m", "", "m", 10.0, "Ball diameters of a `list` charge.");
+    k.type = KeyType::real_list;
+    s.add(k);
+    KeySpec c = integer("charge.counts", "", 0, 10'000'000, "Ball counts of a `list` charge, one per size.");
+    c.type = KeyType::integer_list;
+    s.add(c);
+  }
+  s.add(integer("charge.max_balls", "2000000", 1, 1e9,
+                "Refuse scenarios with more balls than this (guards against typos)."));
+  s.add(real("charge.placement_gap", "0.05", "-", 0.0, 1.0,
+             "Initial lattice spacing is (1 + gap) × the largest diameter; balls are jittered by "
+             "a fraction of the gap, placed lowest first, then fall and settle."));
+
+  // [contact]
+  s.add(text("contact.normal_law", "\"hertz\"", {"hertz", "linear"},
+             "Normal contact law: Hertz, or a linear spring; both with viscous damping set from the "
+             "restitution."));
+  s.add(text("contact.rolling_law", "\"epsd\"", {"epsd", "none"},
+             "Rolling resistance law: elastic-plastic spring-dashpot (Ai et al. 2011) or none."));
+  s.add(boolean("contact.tangential_damping", "true",
+                "Viscous damping of the tangential spring with the normal damping coefficient."));
+  s.add(positive("contact.linear_stiffness_N_m", "", "N/m", 1e15,
+                 "Normal stiffness of the linear law. Unset: chosen so that a ball-ball collision "
+                 "at the reference speed lasts as long as the Hertz one."));
+  s.add(positive("contact.dt_s", "", "s", 1.0,
+                 "Fixed time step. Unset: `dt_fraction` × the shortest Hertz contact time at the "
+                 "reference speed."));
+  s.add(real("contact.dt_fraction", "0.05", "-", 0.001, 0.5,
+             "Time step as a fraction of the contact time of the stiffest pair (20 steps per "
+             "collision at the default).",
+             false, false));
+  s.add(positive("contact.reference_speed_m_s", "", "m/s", 1e3,
+                 "Impact speed used for the contact time. Unset: shell speed plus free-fall speed "
+                 "over the diameter, ωR + √(2gD)."));
+  s.add(real("contact.wall_merge_angle_deg", "10.0", "deg", 0.0, 45.0,
+             "Contacts of one ball with wall triangles whose normals differ by less than this "
+             "count once (a smooth wall made of facets)."));
+  s.add(real("contact.max_overlap_fraction", "0.1", "-", 0.0, 1.0,
+             "The run stops with a diagnosis if an overlap exceeds this fraction of a radius.",
+             true));
+  add_pair(s, "contact.ball_ball", "ball-ball");
+  add_pair(s, "contact.ball_liner", "ball-liner");
+
+  // [analysis]
+  s.add(positive("analysis.sample_rate_hz", "100.0", "Hz", 1e7,
+                 "Sampling rate of the torque signal (the experiment's 100 Hz)."));
+  s.add(integer("analysis.angle_bins", "180", 1, 36000,
+                "Bins of the mill angle for the angle-resolved torque (180 bins of 2°)."));
+  s.add(real("analysis.settling_time_s", "1.5", "s", 0.0, 1e6,
+             "Samples before this time are excluded from all averages; averages use whole "
+             "revolutions after it. Must be after the ramp and before the end."));
+  s.add(text("analysis.sampling", "\"interval_mean\"", {"interval_mean", "instantaneous"},
+             "`interval_mean`: each sample is the mean of the full-rate torque over its sampling "
+             "interval (the low-pass of a load cell on a torque arm); `instantaneous`: the value at "
+             "the sampling instant."));
+  s.add(positive("analysis.charge_shape_interval_s", "0.02", "s", 1e6,
+                 "Interval between snapshots used for the toe and shoulder angles."));
+
+  // [output]
+  s.add(text("output.directory", "\"\"", {},
+             "Run folder. Empty: runs/<scenario name>. `--out` overrides it."));
+  s.add(real("output.vtk_interval_s", "0.05", "s", 0.0, 1e6,
+             "Interval between VTK frames (balls, mill surface); 0 writes none."));
+  s.add(boolean("output.torque_full_rate", "true",
+                "Also write torque_full.csv with the torque at every time step."));
+  s.add(positive("output.energy_interval_s", "0.01", "s", 1e6,
+                 "Interval between rows of energy.csv."));
+  s.add(positive("output.progress_interval_s", "1.0", "s", 1e6,
+                 "Wall-clock interval between progress lines."));
+  return s;
+}
+
+}  // namespace
+
+const Schema& scenario_schema() {
+  static const Schema schema = build();
+  return schema;
+}
+
+}  // namespace millsim::config

@@ -1,0 +1,106 @@
+// Pair contact laws of the DEM, composed from a normal part (Hertz or linear spring, with viscous
+// damping set from a coefficient of restitution), a tangential part (Mindlin no-slip spring with
+// history and a Coulomb limit) and a rolling part (elastic-plastic spring-dashpot, EPSD).
+// The same laws serve ball-ball and ball-wall contacts; each law knows its own contact time.
+#pragma once
+
+#include <string>
+
+#include "millsim/core/types.hpp"
+#include "millsim/dem/material.hpp"
+
+namespace millsim::dem {
+
+NormalLaw normal_law_from_name(const std::string& name);  // "hertz" | "linear"
+RollingLaw rolling_law_from_name(const std::string& name);  // "none" | "epsd"
+std::string to_string(NormalLaw law);
+std::string to_string(RollingLaw law);
+
+// The damping of both normal laws is written as F_d = α √(m* k_n) δ̇ with k_n = dF_e/dδ. In
+// dimensionless form the collision is x'' = −x^p − α β x^q x' (Hertz: p = 3/2, q = 1/4, β = √1.5;
+// linear: p = 1, q = 0, β = 1), so the restitution depends on α alone and not on the impact speed
+// (Tsuji et al. 1992 for Hertz). Instead of a fitted polynomial we integrate that equation once,
+// with the total force clipped at zero (no attraction) exactly as the contact law does, and invert
+// e(α) by bisection, so the realised restitution equals the input at any speed.
+double restitution_for_damping(NormalLaw law, double alpha);
+double damping_for_restitution(NormalLaw law, double restitution);
+
+// Everything a law needs to know about one material pair; built once per pair at set-up.
+struct PairLaw {
+  NormalLaw normal = NormalLaw::hertz;
+  RollingLaw rolling = RollingLaw::epsd;
+  EffectiveElastic elastic{};
+  PairProperties props{};
+  double damping_alpha = 0.0;         // α of the normal (and tangential) damping
+  bool tangential_damping = true;     // η_t = α √(m* k_t), as in LIGGGHTS' Hertz-Mindlin
+  double linear_stiffness_N_m = 0.0;  // normal spring k_n of the linear law
+  double linear_tangential_ratio = 2.0 / 7.0;  // k_t / k_n of the linear law
+};
+
+PairLaw make_pair_law(NormalLaw normal, RollingLaw rolling, const Material& a, const Material& b,
+                      const PairProperties& props, double linear_stiffness_N_m = 0.0,
+                      bool tangential_damping = true);
+
+// Duration of an undamped elastic collision of effective radius R* and mass m* at normal speed v.
+// Hertz: t_c = 2.868 (m*² / (R* E*² v))^(1/5) (Johnson 1985, eq. 11.24); linear: π √(m*/k).
+double contact_time_s(const PairLaw& law, double R_eff_m, double m_eff_kg, double speed_m_s);
+
+// Contact history carried from step to step (per ball pair, per ball-wall contact).
+struct ContactHistory {
+  Vec3 tangential_spring_m = Vec3::Zero();  // ξ, elastic tangential displacement
+  Vec3 rolling_moment_Nm = Vec3::Zero();    // elastic part of the EPSD rolling moment
+  double tangential_energy_J = 0.0;         // ½ k_t |ξ|² at the end of the last step
+  double rolling_energy_J = 0.0;            // ½ |M_r|² / k_r at the end of the last step
+};
+
+// Relative kinematics of one contact, all in the lab frame, seen from ball i.
+struct ContactKinematics {
+  Vec3 normal;               // unit normal from the partner towards ball i
+  double overlap_m;          // δ > 0
+  Vec3 velocity_rel_m_s;     // velocity of i's material at the contact point minus the partner's
+  Vec3 omega_rel_rad_s;      // ω_i − ω_partner (for rolling)
+  double R_eff_m;            // R* = R_i R_j / (R_i + R_j), or R_i against a wall
+  double m_eff_kg;           // m* = m_i m_j / (m_i + m_j), or m_i against a wall
+};
+
+// The parts of a contact force that do non-conservative work, and how the springs' stored energy
+// changed in this step: enough to book the dissipation once the step's velocities are known.
+struct ContactWork {
+  Vec3 normal = Vec3::Zero();
+  double normal_damping_N = 0.0;          // F_n − F_e along the normal (clipping included)
+  Vec3 tangential_N = Vec3::Zero();       // whole tangential force (spring + damping)
+  Vec3 rolling_Nm = Vec3::Zero();         // whole rolling moment
+  double tangential_energy_change_J = 0.0;
+  double rolling_energy_change_J = 0.0;
+};
+
+struct ContactDissipation {
+  double normal_J = 0.0, tangential_J = 0.0, rolling_J = 0.0;
+};
+
+// Energy dissipated by a contact over one step of length dt, given the relative velocity of the
+// contact point and the relative angular velocity at the END of the step. With velocity Verlet the
+// work of a force evaluated at step k is exactly F_k · v_k Δt (v_k the full-step velocity), so
+// booking with the end-of-step velocities makes the energy balance close to second order.
+ContactDissipation contact_dissipation(const ContactWork& work, const Vec3& velocity_rel_m_s,
+                                       const Vec3& omega_rel_rad_s, double dt_s);
+
+// Force and rolling moment on ball i (the partner gets the opposite), and the energy the contact
+// stored and dissipated during this step.
+struct ContactResult {
+  Vec3 force_N = Vec3::Zero();
+  Vec3 rolling_torque_Nm = Vec3::Zero();
+  ContactWork work;
+  double normal_force_N = 0.0;          // magnitude of the normal part, ≥ 0
+  double elastic_energy_J = 0.0;        // normal + tangential + rolling springs, end of step
+  // The same dissipation booked with the velocities passed in (those at the force evaluation):
+  // first-order accurate in Δt; DemSystem books contact_dissipation() after the final kick.
+  double dissipated_normal_J = 0.0;     // normal viscous damping during this step
+  double dissipated_tangential_J = 0.0; // sliding friction and tangential damping
+  double dissipated_rolling_J = 0.0;    // rolling friction and rolling damping
+};
+
+ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
+                               ContactHistory& history, double dt_s);
+
+}  // namespace millsim::dem

@@ -1,0 +1,520 @@
+#include "millsim/dem/system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/spatial/closest_point.hpp"
+
+namespace millsim::dem {
+
+namespace {
+
+constexpr int kMaxCandidates = 32;
+constexpr double kSkinFractionOfRadius = 0.1;
+// A new wall contact inherits the history of an old one whose contact point (body frame) lies
+// within this fraction of the radius: this carries friction across triangle boundaries.
+constexpr double kHistoryMatchFraction = 0.5;
+
+struct WallCandidate {
+  Index surface;
+  Index triangle;
+  spatial::Feature feature;
+  Index node_a, node_b;  // global node ids of the feature (edge: both; vertex: node_a)
+  Vec3 point_body;
+  Vec3 normal_body;      // from the wall towards the ball centre
+  double overlap_m;
+};
+
+bool triangle_has_node(const geometry::Triangle& t, Index node) {
+  return t[0] == node || t[1] == node || t[2] == node;
+}
+
+}  // namespace
+
+DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
+                     std::vector<geometry::TriangleMesh> walls_body_frame, DemSettings settings)
+    : balls_(std::move(balls)),
+      ball_ball_(ball_ball),
+      ball_wall_(ball_wall),
+      walls_(std::move(walls_body_frame)),
+      settings_(settings),
+      grid_(settings.domain_lower_m, settings.domain_upper_m, 1.0) {
+  const std::size_t n = balls_.size();
+  for (double r : balls_.radius_m) max_radius_m_ = std::max(max_radius_m_, r);
+  if (n > 0 && !(max_radius_m_ > 0.0)) throw Error("DEM: ball radii must be positive");
+  if (settings_.skin_m <= 0.0) settings_.skin_m = kSkinFractionOfRadius * max_radius_m_;
+  const double cell = std::max(2.0 * max_radius_m_ + settings_.skin_m, 1e-9);
+  grid_ = spatial::CellGrid(settings_.domain_lower_m, settings_.domain_upper_m, cell);
+
+  std::vector<const geometry::TriangleMesh*> meshes;
+  for (const auto& w : walls_) {
+    meshes.push_back(&w);
+    wall_names_.push_back(w.name);
+    wall_tri_offset_.push_back(wall_face_normal_.size());
+    for (const auto& t : w.triangles) {
+      const Vec3 nrm = (w.nodes_m[t[1]] - w.nodes_m[t[0]]).cross(w.nodes_m[t[2]] - w.nodes_m[t[0]]);
+      const double len = nrm.norm();
+      wall_face_normal_.push_back(len > 0.0 ? Vec3(nrm / len) : Vec3(Vec3::Zero()));
+    }
+  }
+  // Wall cells of one radius: a ball looks at the triangles within reach of its own cell only.
+  if (!walls_.empty()) wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
+  wall_loads_.assign(walls_.size(), WallLoad{});
+
+  wall_slots_.resize(n);
+  wall_slot_count_.assign(n, 0);
+  wall_force_.assign(n, Vec3::Zero());
+  wall_torque_.assign(n, Vec3::Zero());
+  wall_drive_torque_.assign(n, 0.0);
+  wall_power_.assign(n, 0.0);
+  wall_elastic_.assign(n, 0.0);
+  wall_surface_torque_.assign(n * walls_.size(), 0.0);
+  wall_surface_force_.assign(n * walls_.size(), Vec3::Zero());
+  dissipated_normal_.assign(n, 0.0);
+  dissipated_tangential_.assign(n, 0.0);
+  dissipated_rolling_.assign(n, 0.0);
+  overlap_ratio_.assign(n, 0.0);
+}
+
+void DemSystem::set_wall_motion(double angle_rad, double omega_rad_s) {
+  wall_angle_rad_ = angle_rad;
+  wall_omega_rad_s_ = omega_rad_s;
+  wall_rotation_ = rotation_z(angle_rad);
+}
+
+void DemSystem::initialise() {
+  rebuild_neighbours();
+  compute_forces();
+  // The ledgers count from the initial state: what this first evaluation booked is not a step.
+  std::fill(dissipated_normal_.begin(), dissipated_normal_.end(), 0.0);
+  std::fill(dissipated_tangential_.begin(), dissipated_tangential_.end(), 0.0);
+  std::fill(dissipated_rolling_.begin(), dissipated_rolling_.end(), 0.0);
+}
+
+void DemSystem::rebuild_neighbours() {
+  const std::size_t n = balls_.size();
+  const Index outside = grid_.build(balls_.position_m);
+  if (outside >= 0) {
+    const Vec3& p = balls_.position_m[outside];
+    throw InstabilityError(fmt::format(
+        "ball {} left the simulation domain at step {} (position {:.4g}, {:.4g}, {:.4g} m): it "
+        "escaped through a wall or its motion became unstable; reduce the time step "
+        "(contact.dt_fraction) or check the wall geometry",
+        outside, steps_, p[0], p[1], p[2]));
+  }
+  const double skin = settings_.skin_m;
+  std::vector<Index> count(n + 1, 0);
+  // Pass 1 counts partners j > i within reach, pass 2 stores them sorted.
+  auto visit = [&](std::size_t i, auto&& on_partner) {
+    const Vec3& xi = balls_.position_m[i];
+    const double ri = balls_.radius_m[i];
+    grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
+      if (static_cast<std::size_t>(j) <= i) return;
+      const double reach = ri + balls_.radius_m[j] + skin;
+      if ((balls_.position_m[j] - xi).squaredNorm() < reach * reach) on_partner(j);
+    });
+  };
+  parallel_for(n, [&](std::size_t i) {
+    Index c = 0;
+    visit(i, [&](Index) { ++c; });
+    count[i + 1] = c;
+  });
+  for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
+  std::vector<Index> partner(static_cast<std::size_t>(count[n]));
+  std::vector<ContactHistory> history(partner.size());
+  parallel_for(n, [&](std::size_t i) {
+    Index k = count[i];
+    visit(i, [&](Index j) { partner[k++] = j; });
+    std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
+    // Carry contact history over from the old list (both partner lists are sorted).
+    if (!start_.empty()) {
+      Index old = start_[i];
+      const Index old_end = start_[i + 1];
+      for (Index m = count[i]; m < count[i + 1]; ++m) {
+        while (old < old_end && partner_[old] < partner[m]) ++old;
+        if (old < old_end && partner_[old] == partner[m]) history[m] = pair_history_[old];
+      }
+    }
+  });
+  start_ = std::move(count);
+  partner_ = std::move(partner);
+  pair_history_ = std::move(history);
+
+  // Reverse index: for each ball b, the pairs (i, b) with i < b, in increasing i.
+  reverse_start_.assign(n + 1, 0);
+  for (Index j : partner_) ++reverse_start_[j + 1];
+  for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
+  reverse_pair_.resize(partner_.size());
+  std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
+
+  const std::size_t pairs = partner_.size();
+  pair_force_.assign(pairs, Vec3::Zero());
+  pair_torque_i_.assign(pairs, Vec3::Zero());
+  pair_torque_j_.assign(pairs, Vec3::Zero());
+  pair_elastic_.assign(pairs, 0.0);
+  pair_active_.assign(pairs, 0);
+  pair_work_.assign(pairs, ContactWork{});
+  pair_arm_.assign(pairs, {0.0, 0.0});
+  position_at_build_ = balls_.position_m;
+  ++rebuilds_;
+}
+
+void DemSystem::pair_forces() {
+  const double dt = settings_.dt_s;
+  parallel_for(balls_.size(), [&](std::size_t i) {
+    const Vec3& xi = balls_.position_m[i];
+    const double ri = balls_.radius_m[i];
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) {
+      const Index j = partner_[k];
+      const Vec3 d = xi - balls_.position_m[j];
+      const double rj = balls_.radius_m[j];
+      const double dist2 = d.squaredNorm();
+      const double rsum = ri + rj;
+      if (dist2 >= rsum * rsum) {
+        if (pair_active_[k]) {
+          // The springs' energy is lost with the contact: book it as dissipated.
+          dissipated_tangential_[i] += pair_history_[k].tangential_energy_J;
+          dissipated_rolling_[i] += pair_history_[k].rolling_energy_J;
+          pair_history_[k] = ContactHistory{};
+          pair_work_[k] = ContactWork{};
+          pair_force_[k].setZero();
+          pair_torque_i_[k].setZero();
+          pair_torque_j_[k].setZero();
+          pair_elastic_[k] = 0.0;
+          pair_active_[k] = 0;
+        }
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      const Vec3 n = d / dist;
+      const double overlap = rsum - dist;
+      const double ai = ri - 0.5 * overlap, aj = rj - 0.5 * overlap;  // centre to contact point
+      const Vec3 vci = balls_.velocity_m_s[i] + balls_.omega_rad_s[i].cross(-ai * n);
+      const Vec3 vcj = balls_.velocity_m_s[j] + balls_.omega_rad_s[j].cross(aj * n);
+      const double mi = balls_.mass_kg[i], mj = balls_.mass_kg[j];
+      const ContactKinematics kin{n,
+                                  overlap,
+                                  vci - vcj,
+                                  balls_.omega_rad_s[i] - balls_.omega_rad_s[j],
+                                  ri * rj / rsum,
+                                  mi * mj / (mi + mj)};
+      const ContactResult r = evaluate_contact(ball_ball_, kin, pair_history_[k], dt);
+      pair_force_[k] = r.force_N;
+      pair_torque_i_[k] = (-ai * n).cross(r.force_N) + r.rolling_torque_Nm;
+      pair_torque_j_[k] = (-aj * n).cross(r.force_N) - r.rolling_torque_Nm;
+      pair_elastic_[k] = r.elastic_energy_J;
+      pair_active_[k] = 1;
+      pair_work_[k] = r.work;
+      pair_arm_[k] = {ai, aj};
+      overlap_ratio_[i] = std::max(overlap_ratio_[i], overlap / std::min(ri, rj));
+    }
+  });
+}
+
+void DemSystem::wall_forces(std::size_t b) {
+  const std::size_t n_surf = walls_.size();
+  wall_force_[b].setZero();
+  wall_torque_[b].setZero();
+  wall_drive_torque_[b] = 0.0;
+  wall_power_[b] = 0.0;
+  wall_elastic_[b] = 0.0;
+  for (std::size_t s = 0; s < n_surf; ++s) {
+    wall_surface_torque_[b * n_surf + s] = 0.0;
+    wall_surface_force_[b * n_surf + s].setZero();
+  }
+  if (walls_.empty()) return;
+
+  const Mat3& rot = wall_rotation_;
+  const Vec3 x_lab = balls_.position_m[b];
+  const Vec3 x = rot.transpose() * x_lab;  // ball centre in the wall's body frame
+  const double radius = balls_.radius_m[b];
+  const auto [first, last] = wall_grid_.candidates(x);
+
+  std::array<WallCandidate, kMaxCandidates> cand;
+  int nc = 0;
+  for (const spatial::TriangleRef* ref = first; ref != last; ++ref) {
+    const auto& mesh = walls_[ref->surface];
+    const auto& tri = mesh.triangles[ref->triangle];
+    const Vec3& a = mesh.nodes_m[tri[0]];
+    const spatial::ClosestPoint cp = spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]],
+                                                                        mesh.nodes_m[tri[2]]);
+    const Vec3 d = x - cp.point;
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= radius * radius) continue;
+    const Vec3& face_normal = wall_face_normal_[wall_tri_offset_[ref->surface] + ref->triangle];
+    // A ball whose centre lies behind a face it touches is on the wall's back side: skip.
+    if (cp.feature == spatial::Feature::face && d.dot(face_normal) <= 0.0) continue;
+    const double dist = std::sqrt(dist2);
+    WallCandidate c{ref->surface, ref->triangle, cp.feature, -1, -1, cp.point,
+                    dist > 0.0 ? Vec3(d / dist) : face_normal, radius - dist};
+    if (cp.feature == spatial::Feature::edge) {
+      c.node_a = std::min(tri[cp.first], tri[cp.second]);
+      c.node_b = std::max(tri[cp.first], tri[cp.second]);
+    } else if (cp.feature == spatial::Feature::vertex) {
+      c.node_a = tri[cp.first];
+    }
+    if (nc < kMaxCandidates) cand[nc++] = c;
+  }
+
+  // Each physical contact once (features): an edge or vertex contact is the same contact as a
+  // face contact of a triangle that shares that edge or vertex; coincident edge or vertex
+  // contacts of neighbouring triangles are one contact.
+  std::array<bool, kMaxCandidates> keep{};
+  for (int i = 0; i < nc; ++i) {
+    const WallCandidate& c = cand[i];
+    keep[i] = true;
+    if (c.feature == spatial::Feature::face) continue;
+    for (int j = 0; j < nc && keep[i]; ++j) {
+      if (j == i || cand[j].surface != c.surface) continue;
+      const WallCandidate& o = cand[j];
+      const auto& tri_o = walls_[o.surface].triangles[o.triangle];
+      if (c.feature == spatial::Feature::edge) {
+        if (o.feature == spatial::Feature::face && triangle_has_node(tri_o, c.node_a) &&
+            triangle_has_node(tri_o, c.node_b))
+          keep[i] = false;
+        else if (o.feature == spatial::Feature::edge && o.node_a == c.node_a &&
+                 o.node_b == c.node_b && j < i)
+          keep[i] = false;
+      } else {  // vertex
+        if (o.feature == spatial::Feature::face && triangle_has_node(tri_o, c.node_a))
+          keep[i] = false;
+        else if (o.feature == spatial::Feature::edge && (o.node_a == c.node_a || o.node_b == c.node_a))
+          keep[i] = false;
+        else if (o.feature == spatial::Feature::vertex && o.node_a == c.node_a && j < i)
+          keep[i] = false;
+      }
+    }
+  }
+  // A faceted smooth wall: contacts with nearly parallel normals are one contact, the deepest.
+  const double merge_cos = std::cos(settings_.wall_merge_angle_deg * kRadPerDeg);
+  for (int i = 0; i < nc; ++i) {
+    if (!keep[i]) continue;
+    for (int j = 0; j < nc; ++j) {
+      if (j == i || !keep[j]) continue;
+      if (cand[i].normal_body.dot(cand[j].normal_body) > merge_cos &&
+          (cand[j].overlap_m > cand[i].overlap_m ||
+           (cand[j].overlap_m == cand[i].overlap_m && j < i))) {
+        keep[i] = false;
+        break;
+      }
+    }
+  }
+
+  // Match the surviving contacts with last step's histories by contact point.
+  const int old_count = wall_slot_count_[b];
+  std::array<WallSlot, kMaxWallContacts> old_slots;
+  std::copy_n(wall_slots_[b].begin(), old_count, old_slots.begin());
+  std::array<bool, kMaxWallContacts> used{};
+  int new_count = 0;
+  const double match2 = std::pow(kHistoryMatchFraction * radius, 2);
+  const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
+  const double dt = settings_.dt_s;
+  for (int i = 0; i < nc && new_count < kMaxWallContacts; ++i) {
+    if (!keep[i]) continue;
+    const WallCandidate& c = cand[i];
+    WallSlot slot;
+    slot.surface = c.surface;
+    slot.point_body = c.point_body;
+    int best = -1;
+    double best_d2 = match2;
+    for (int o = 0; o < old_count; ++o) {
+      const double d2 = (old_slots[o].point_body - c.point_body).squaredNorm();
+      if (!used[o] && d2 < best_d2) {
+        best = o;
+        best_d2 = d2;
+      }
+    }
+    if (best >= 0) {
+      used[best] = true;
+      slot.history = old_slots[best].history;
+    }
+
+    const Vec3 n = rot * c.normal_body;
+    const Vec3 p = rot * c.point_body;  // contact point on the wall, lab frame
+    const Vec3 branch = p - x_lab;
+    const Vec3 v_wall = omega_wall.cross(p);
+    const ContactKinematics kin{n,
+                                c.overlap_m,
+                                balls_.velocity_m_s[b] + balls_.omega_rad_s[b].cross(branch) - v_wall,
+                                balls_.omega_rad_s[b] - omega_wall,
+                                radius,
+                                balls_.mass_kg[b]};
+    const ContactResult r = evaluate_contact(ball_wall_, kin, slot.history, dt);
+    wall_force_[b] += r.force_N;
+    wall_torque_[b] += branch.cross(r.force_N) + r.rolling_torque_Nm;
+    // Moment about the axis of the force on the ball: what the drive supplies. The rolling
+    // moment acts on the wall as well (reaction −M_r, its z part counts towards the drive).
+    const double tz = p.cross(r.force_N)[2] + r.rolling_torque_Nm[2];
+    wall_drive_torque_[b] += tz;
+    wall_power_[b] += r.force_N.dot(v_wall) + r.rolling_torque_Nm.dot(omega_wall);
+    wall_surface_torque_[b * walls_.size() + c.surface] -= tz;
+    wall_surface_force_[b * walls_.size() + c.surface] -= r.force_N;
+    wall_elastic_[b] += r.elastic_energy_J;
+    slot.work = r.work;
+    slot.point_lab = p;
+    overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
+    wall_slots_[b][new_count++] = slot;
+  }
+  wall_slot_count_[b] = static_cast<std::uint8_t>(new_count);
+  // Contacts that ended take their spring energy with them: book it as dissipated.
+  for (int o = 0; o < old_count; ++o) {
+    if (used[o]) continue;
+    dissipated_tangential_[b] += old_slots[o].history.tangential_energy_J;
+    dissipated_rolling_[b] += old_slots[o].history.rolling_energy_J;
+  }
+}
+
+void DemSystem::compute_forces() {
+  const std::size_t n = balls_.size();
+  std::fill(overlap_ratio_.begin(), overlap_ratio_.end(), 0.0);
+  pair_forces();
+  parallel_for(n, [&](std::size_t b) { wall_forces(b); });
+
+  // Gather per ball in a fixed order: forward pairs, reverse pairs, walls, gravity.
+  const Vec3 g = settings_.gravity_m_s2;
+  parallel_for(n, [&](std::size_t b) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (Index k = start_[b]; k < start_[b + 1]; ++k) {
+      f += pair_force_[k];
+      t += pair_torque_i_[k];
+    }
+    for (Index r = reverse_start_[b]; r < reverse_start_[b + 1]; ++r) {
+      const Index k = reverse_pair_[r];
+      f -= pair_force_[k];
+      t += pair_torque_j_[k];
+    }
+    balls_.force_N[b] = f + wall_force_[b] + balls_.mass_kg[b] * g;
+    balls_.torque_Nm[b] = t + wall_torque_[b];
+  });
+
+  // Serial reductions over balls, in ball order: deterministic for any thread count.
+  double torque = 0.0, power = 0.0;
+  std::size_t wall_contacts = 0;
+  for (auto& load : wall_loads_) load = WallLoad{};
+  const std::size_t n_surf = walls_.size();
+  for (std::size_t b = 0; b < n; ++b) {
+    torque += wall_drive_torque_[b];
+    power += wall_power_[b];
+    wall_contacts += wall_slot_count_[b];
+    if (wall_slot_count_[b] == 0) continue;
+    for (std::size_t s = 0; s < n_surf; ++s) {
+      wall_loads_[s].torque_z_Nm += wall_surface_torque_[b * n_surf + s];
+      wall_loads_[s].force_N += wall_surface_force_[b * n_surf + s];
+    }
+  }
+  std::size_t pair_contacts = 0;
+  for (std::uint8_t a : pair_active_) pair_contacts += a;
+  drive_torque_Nm_ = torque;
+  drive_work_J_ += power * settings_.dt_s * (steps_ > 0 ? 1.0 : 0.0);
+  pair_contacts_ = pair_contacts;
+  wall_contacts_ = wall_contacts;
+  check_state();
+}
+
+void DemSystem::check_state() const {
+  const std::size_t n = balls_.size();
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction)) {
+      throw InstabilityError(fmt::format(
+          "ball {} overlaps a neighbour or wall by {:.3g} of its radius at step {} (limit {}): "
+          "the contacts are too soft for the impact speeds or the time step is too large; "
+          "reduce contact.dt_fraction or raise the stiffness",
+          b, overlap_ratio_[b], steps_, settings_.max_overlap_fraction));
+    }
+    const Vec3& f = balls_.force_N[b];
+    if (!std::isfinite(f[0] + f[1] + f[2])) {
+      throw InstabilityError(fmt::format(
+          "ball {} has a non-finite force at step {}: the integration became unstable; reduce "
+          "the time step (contact.dt_fraction)",
+          b, steps_));
+    }
+  }
+}
+
+void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
+  const double dt = settings_.dt_s;
+  const double half = 0.5 * dt;
+  const std::size_t n = balls_.size();
+  // Velocity Verlet: first half kick and drift.
+  parallel_for(n, [&](std::size_t b) {
+    balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
+    balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
+    balls_.position_m[b] += dt * balls_.velocity_m_s[b];
+  });
+  ++steps_;
+  set_wall_motion(wall_angle_rad, wall_omega_rad_s);
+
+  double max_disp2 = 0.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
+    if (!(d2 <= max_disp2)) max_disp2 = d2;  // NaN propagates and triggers a rebuild check
+  }
+  const double half_skin = 0.5 * settings_.skin_m;
+  if (!(max_disp2 < half_skin * half_skin)) rebuild_neighbours();
+  compute_forces();
+
+  parallel_for(n, [&](std::size_t b) {
+    balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
+    balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
+  });
+  book_dissipation();
+}
+
+void DemSystem::book_dissipation() {
+  // With the full-step velocities now known (see contact_dissipation). Pair energies go to ball
+  // i's ledger; only i writes it.
+  const double dt = settings_.dt_s;
+  const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
+  parallel_for(balls_.size(), [&](std::size_t i) {
+    double dn = 0.0, dtan = 0.0, dr = 0.0;
+    const Vec3& vi = balls_.velocity_m_s[i];
+    const Vec3& wi = balls_.omega_rad_s[i];
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) {
+      if (!pair_active_[k]) continue;
+      const Index j = partner_[k];
+      const ContactWork& w = pair_work_[k];
+      const Vec3 v_rel = vi + wi.cross(-pair_arm_[k][0] * w.normal) - balls_.velocity_m_s[j] -
+                         balls_.omega_rad_s[j].cross(pair_arm_[k][1] * w.normal);
+      const ContactDissipation d = contact_dissipation(w, v_rel, wi - balls_.omega_rad_s[j], dt);
+      dn += d.normal_J;
+      dtan += d.tangential_J;
+      dr += d.rolling_J;
+    }
+    for (int c = 0; c < wall_slot_count_[i]; ++c) {
+      const WallSlot& slot = wall_slots_[i][c];
+      const Vec3 v_rel = vi + wi.cross(slot.point_lab - balls_.position_m[i]) -
+                         omega_wall.cross(slot.point_lab);
+      const ContactDissipation d = contact_dissipation(slot.work, v_rel, wi - omega_wall, dt);
+      dn += d.normal_J;
+      dtan += d.tangential_J;
+      dr += d.rolling_J;
+    }
+    dissipated_normal_[i] += dn;
+    dissipated_tangential_[i] += dtan;
+    dissipated_rolling_[i] += dr;
+  });
+}
+
+EnergyBudget DemSystem::energy() const {
+  EnergyBudget e;
+  const Vec3 g = settings_.gravity_m_s2;
+  for (std::size_t b = 0; b < balls_.size(); ++b) {
+    e.kinetic_J += 0.5 * balls_.mass_kg[b] * balls_.velocity_m_s[b].squaredNorm() +
+                   0.5 * balls_.inertia_kg_m2[b] * balls_.omega_rad_s[b].squaredNorm();
+    e.potential_J -= balls_.mass_kg[b] * g.dot(balls_.position_m[b]);
+    e.elastic_J += wall_elastic_[b];
+    e.dissipated_normal_J += dissipated_normal_[b];
+    e.dissipated_tangential_J += dissipated_tangential_[b];
+    e.dissipated_rolling_J += dissipated_rolling_[b];
+  }
+  for (double v : pair_elastic_) e.elastic_J += v;
+  e.drive_work_J = drive_work_J_;
+  return e;
+}
+
+}  // namespace millsim::dem

@@ -1,0 +1,148 @@
+// The DEM system: balls, their pair contacts (Verlet list with contact history) and their contacts
+// with the triangle surfaces of one rigid body rotating about the z axis (the mill), advanced by
+// velocity Verlet. Forces are gathered per ball in a fixed order, so results do not depend on the
+// number of threads.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "millsim/dem/balls.hpp"
+#include "millsim/dem/contact_law.hpp"
+#include "millsim/geometry/surface.hpp"
+#include "millsim/spatial/cell_grid.hpp"
+#include "millsim/spatial/triangle_grid.hpp"
+
+namespace millsim::dem {
+
+struct DemSettings {
+  Vec3 gravity_m_s2 = Vec3(0.0, -9.80665, 0.0);
+  double dt_s = 1e-6;
+  double skin_m = 0.0;  // Verlet skin; 0 picks 10 % of the largest radius
+  Vec3 domain_lower_m = Vec3::Constant(-1.0);  // balls leaving this box stop the run
+  Vec3 domain_upper_m = Vec3::Constant(1.0);
+  // Contacts of one ball with wall triangles whose normals differ by less than this are one
+  // contact (a faceted smooth wall); larger differences are real corners with two contacts.
+  double wall_merge_angle_deg = 10.0;
+  double max_overlap_fraction = 0.1;  // overlap / radius beyond which the run stops
+};
+
+// Load the balls put on one wall surface during the last force evaluation (lab frame).
+struct WallLoad {
+  Vec3 force_N = Vec3::Zero();   // force of the balls on the wall
+  double torque_z_Nm = 0.0;      // moment of that force about the z axis
+};
+
+struct EnergyBudget {
+  double kinetic_J = 0.0;
+  double potential_J = 0.0;  // −Σ m g·x
+  double elastic_J = 0.0;    // stored in contact springs
+  double drive_work_J = 0.0; // work done by the moving walls on the balls since the start
+  double dissipated_normal_J = 0.0;
+  double dissipated_tangential_J = 0.0;
+  double dissipated_rolling_J = 0.0;
+};
+
+class DemSystem {
+ public:
+  static constexpr int kMaxWallContacts = 8;
+
+  DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
+            std::vector<geometry::TriangleMesh> walls_body_frame, DemSettings settings);
+
+  // Wall kinematics: rotation by angle about +z, angular speed ω. Takes effect at the next force
+  // evaluation. Call before initialise() and pass the new values to every step().
+  void set_wall_motion(double angle_rad, double omega_rad_s);
+  void initialise();  // first force evaluation at the initial state
+  void step(double wall_angle_rad, double wall_omega_rad_s);
+
+  const Balls& balls() const { return balls_; }
+  Balls& mutable_balls() { return balls_; }  // for set-up and tests; call initialise() after
+  double dt_s() const { return settings_.dt_s; }
+  void set_dt(double dt_s) { settings_.dt_s = dt_s; }
+  long long steps() const { return steps_; }
+
+  // Torque the drive must supply, Σ (p × F_on_ball)_z over all wall contacts, last evaluation.
+  double drive_torque_Nm() const { return drive_torque_Nm_; }
+  const std::vector<WallLoad>& wall_loads() const { return wall_loads_; }
+  const std::vector<std::string>& wall_names() const { return wall_names_; }
+  const std::vector<geometry::TriangleMesh>& walls_body_frame() const { return walls_; }
+  double wall_angle_rad() const { return wall_angle_rad_; }
+  double wall_omega_rad_s() const { return wall_omega_rad_s_; }
+
+  EnergyBudget energy() const;
+  std::size_t pair_contacts() const { return pair_contacts_; }
+  std::size_t wall_contacts() const { return wall_contacts_; }
+  std::size_t neighbour_pairs() const { return partner_.size(); }
+  long long neighbour_rebuilds() const { return rebuilds_; }
+
+ private:
+  struct WallSlot {
+    Index surface = -1;
+    Vec3 point_body = Vec3::Zero();
+    ContactHistory history;
+    ContactWork work;                  // of the last evaluation, booked after the final kick
+    Vec3 point_lab = Vec3::Zero();     // contact point of the last evaluation
+  };
+
+  void rebuild_neighbours();
+  void compute_forces();
+  void pair_forces();
+  void wall_forces(std::size_t ball);
+  void check_state() const;
+  void book_dissipation();
+
+  Balls balls_;
+  PairLaw ball_ball_;
+  PairLaw ball_wall_;
+  std::vector<geometry::TriangleMesh> walls_;
+  std::vector<std::string> wall_names_;
+  std::vector<Vec3> wall_face_normal_;    // per surface, concatenated per triangle
+  std::vector<std::size_t> wall_tri_offset_;
+  DemSettings settings_;
+  double max_radius_m_ = 0.0;
+  double wall_angle_rad_ = 0.0;
+  double wall_omega_rad_s_ = 0.0;
+  Mat3 wall_rotation_ = Mat3::Identity();
+  long long steps_ = 0;
+  long long rebuilds_ = 0;
+
+  // Verlet list in CSR form: partners j > i of ball i are partner_[start_[i] .. start_[i+1]).
+  spatial::CellGrid grid_;
+  spatial::TriangleGrid wall_grid_;
+  std::vector<Index> start_, partner_;
+  std::vector<ContactHistory> pair_history_;
+  std::vector<Index> reverse_start_, reverse_pair_;  // pairs in which ball b is the partner j
+  std::vector<Vec3> position_at_build_;
+
+  // Per-pair results of the last evaluation (force on i, torques on i and j).
+  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  std::vector<double> pair_elastic_;
+  std::vector<std::uint8_t> pair_active_;
+  std::vector<ContactWork> pair_work_;
+  std::vector<std::array<double, 2>> pair_arm_;  // centre-to-contact lengths of i and j
+
+  // Per-ball wall contacts and results of the last evaluation.
+  std::vector<std::array<WallSlot, kMaxWallContacts>> wall_slots_;
+  std::vector<std::uint8_t> wall_slot_count_;
+  std::vector<Vec3> wall_force_, wall_torque_;
+  std::vector<double> wall_drive_torque_, wall_power_, wall_elastic_;
+  std::vector<double> wall_surface_torque_;  // ball-major, one entry per surface
+  std::vector<Vec3> wall_surface_force_;
+
+  // Running per-ball energy ledgers (summed only when asked, in a fixed order).
+  std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
+  std::vector<double> overlap_ratio_;  // worst overlap / radius of the last evaluation
+  double drive_torque_Nm_ = 0.0;
+  double drive_work_J_ = 0.0;
+  std::vector<WallLoad> wall_loads_;
+  std::size_t pair_contacts_ = 0;
+  std::size_t wall_contacts_ = 0;
+};
+
+// Rotation about +z.
+inline Mat3 rotation_z(double angle_rad) {
+  return Eigen::AngleAxisd(angle_rad, Vec3::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace millsim::dem

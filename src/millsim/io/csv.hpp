@@ -1,0 +1,54 @@
+// CSV output: one header row of column names, then rows of numbers printed in the shortest form
+// that reads back to the same double (so a CSV carries full precision).
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace millsim::io {
+
+// A number as written to CSV: shortest round-trip form ("0.1", "1e-05", "nan", "inf").
+std::string csv_number(double value);
+
+// The CSV text of a whole table.
+std::string csv_text(const std::vector<std::string>& columns,
+                     const std::vector<std::vector<double>>& rows);
+
+// A whole table written at once, atomically (temp file + rename).
+void write_csv_atomic(const std::filesystem::path& path, const std::vector<std::string>& columns,
+                      const std::vector<std::vector<double>>& rows);
+
+// A table written row by row while a run goes on (energy.csv, full-rate torque). Rows are buffered;
+// flush() makes every row written so far visible to readers. A crash can leave the last row cut.
+class CsvWriter {
+ public:
+  // Creates or truncates path and writes the header. Column names must not hold ',', '"' or
+  // line breaks.
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns);
+
+  void write_row(std::span<const double> values);
+  void write_row(std::initializer_list<double> values) {
+    write_row(std::span<const double>(values.begin(), values.size()));
+  }
+  void flush();
+
+  const std::vector<std::string>& columns() const { return columns_; }
+  std::size_t rows_written() const { return rows_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::filesystem::path path_;
+  std::vector<std::string> columns_;
+  std::unique_ptr<std::FILE, Closer> file_;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace millsim::io

@@ -1,0 +1,72 @@
+// ParaView output: VTK XML PolyData (.vtp) for balls, pulp particles and surfaces, and the .pvd
+// collection that strings the frames of a run into one time series.
+//
+// Format: VTK XML version 1.0, data "appended" as raw binary after the XML (each array preceded by
+// its byte count as UInt64, header_type="UInt64"), host byte order. This is the format VTK's own
+// writers produce by default (less compression): compact, exact (Float64) and read by every
+// ParaView since 5.0. Every file is written to a temp file and renamed (io/files.hpp).
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "millsim/core/types.hpp"
+#include "millsim/geometry/surface.hpp"
+
+namespace millsim::io {
+
+// A named per-point array; the span must outlive the write call. Names should carry units
+// ("radius_m", "velocity_m_s").
+struct ScalarArray {
+  std::string name;
+  std::span<const double> values;
+};
+struct VectorArray {
+  std::string name;
+  std::span<const Vec3> values;
+};
+
+// Points with one vertex cell each (what ParaView's Point Gaussian / Glyph filters need).
+void write_vtp_points(const std::filesystem::path& path, std::span<const Vec3> positions_m,
+                      const std::vector<ScalarArray>& scalars = {},
+                      const std::vector<VectorArray>& vectors = {});
+
+// A triangulated surface with per-node arrays.
+void write_vtp_surface(const std::filesystem::path& path, std::span<const Vec3> nodes_m,
+                       std::span<const geometry::Triangle> triangles,
+                       const std::vector<ScalarArray>& scalars = {},
+                       const std::vector<VectorArray>& vectors = {});
+
+// A Surface with its node velocities ("velocity_m_s") and coupling forces ("force_N") where those
+// arrays are filled.
+void write_vtp_surface(const std::filesystem::path& path, const geometry::Surface& surface);
+
+struct PvdEntry {
+  double time_s;
+  std::string file;  // relative to the folder of the .pvd file
+  std::string part;  // e.g. "balls", "pulp", "structure": one block per part in ParaView
+};
+
+// The series.pvd of a run. Every add() rewrites the whole file atomically, so the series on disk is
+// always complete and lists only frames that were fully written.
+class PvdSeries {
+ public:
+  // entries: frames already written (to continue a restarted run).
+  explicit PvdSeries(std::filesystem::path pvd_path, std::vector<PvdEntry> entries = {});
+
+  // Registers a frame written at file (relative to the .pvd's folder, or an absolute path inside
+  // it) and rewrites the .pvd.
+  void add(double time_s, const std::filesystem::path& file, const std::string& part);
+  void write() const;
+
+  const std::filesystem::path& path() const { return path_; }
+  const std::vector<PvdEntry>& entries() const { return entries_; }
+
+ private:
+  std::filesystem::path path_;
+  std::vector<PvdEntry> entries_;
+};
+
+}  // namespace millsim::io

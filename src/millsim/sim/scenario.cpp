@@ -1,0 +1,195 @@
+#include "millsim/sim/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+
+namespace millsim::sim {
+
+double Scenario::omega_rad_s() const { return drive.speed_rpm * 2.0 * kPi / kSecondsPerMinute; }
+
+namespace {
+
+dem::Material material(const config::Config& c, const std::string& section) {
+  dem::Material m;
+  m.name = section;
+  m.density_kg_m3 = c.real(section + ".density_kg_m3");
+  m.youngs_modulus_Pa = c.real(section + ".youngs_modulus_Pa");
+  m.poisson_ratio = c.real(section + ".poisson_ratio");
+  return m;
+}
+
+dem::PairProperties pair(const config::Config& c, const std::string& section) {
+  dem::PairProperties p;
+  p.restitution = c.real(section + ".restitution");
+  p.sliding_friction = c.real(section + ".sliding_friction");
+  p.rolling_friction = c.real(section + ".rolling_friction");
+  p.rolling_damping = c.real(section + ".rolling_damping");
+  return p;
+}
+
+std::optional<double> optional_real(const config::Config& c, const std::string& key) {
+  if (!c.has_value(key)) return std::nullopt;
+  return c.real(key);
+}
+
+std::string num(double v) { return fmt::format("{:g}", v); }
+
+}  // namespace
+
+Scenario build_scenario(const config::Config& c) {
+  Scenario s;
+  s.source = c.source();
+  s.name = c.source().stem().string();
+  s.canonical_text = c.canonical_text();
+  s.end_time_s = c.real("run.end_time_s");
+  s.seed = static_cast<unsigned>(c.integer("run.seed"));
+  s.threads = static_cast<int>(c.integer("run.threads"));
+
+  // Geometry.
+  s.drum.inner_diameter_m = c.real("mill.inner_diameter_m");
+  s.drum.length_m = c.real("mill.length_m");
+  s.drum.end_walls = c.boolean("mill.end_walls");
+  s.drum.max_facet_angle_deg = c.real("mill.facet_angle_deg");
+  auto& l = s.drum.lifters;
+  l.count = static_cast<int>(c.integer("mill.lifters.count"));
+  l.profile = c.string("mill.lifters.profile") == "trapezoidal" ? geometry::LifterProfile::trapezoidal
+                                                               : geometry::LifterProfile::rectangular;
+  l.height_m = c.real("mill.lifters.height_m");
+  l.width_m = c.real("mill.lifters.width_m");
+  l.face_angle_deg = c.real("mill.lifters.face_angle_deg");
+  l.first_angle_deg = c.real("mill.lifters.first_angle_deg");
+  const double radius = 0.5 * s.drum.inner_diameter_m;
+  if (l.count > 0 && l.height_m >= 0.5 * radius)
+    throw InputError("mill.lifters.height_m", num(l.height_m),
+                     fmt::format("less than half the mill radius ({} m)", num(0.5 * radius)));
+  if (l.profile == geometry::LifterProfile::rectangular && c.is_set("mill.lifters.face_angle_deg") &&
+      l.face_angle_deg != 0.0)
+    throw InputError("mill.lifters.face_angle_deg", num(l.face_angle_deg),
+                     "0 for rectangular lifters (set mill.lifters.profile = \"trapezoidal\")");
+  const std::string stl = c.string("mill.liner_stl");
+  if (!stl.empty()) {
+    s.liner_stl = std::filesystem::path(stl).is_absolute() ? std::filesystem::path(stl)
+                                                           : c.source().parent_path() / stl;
+    if (!std::filesystem::exists(s.liner_stl))
+      throw InputError("mill.liner_stl", "\"" + stl + "\"",
+                       "an existing STL file (looked for " + s.liner_stl.string() + ")");
+  }
+  s.liner_stl_unit_m = c.real("mill.liner_stl_unit_m");
+  s.ball_material = material(c, "balls");
+  s.liner_material = material(c, "mill.material");
+
+  // Charge.
+  auto& ch = s.charge;
+  const std::string dist = c.string("charge.size_distribution");
+  ch.distribution = dist == "uniform" ? SizeDistribution::uniform
+                    : dist == "list"  ? SizeDistribution::list
+                                      : SizeDistribution::mono;
+  ch.filling_fraction = c.real("charge.filling_fraction");
+  ch.bed_porosity = c.real("charge.bed_porosity");
+  ch.diameter_m = c.real("charge.diameter_m");
+  ch.placement_gap = c.real("charge.placement_gap");
+  ch.max_balls = c.integer("charge.max_balls");
+  double d_mean = ch.diameter_m, d_max = ch.diameter_m;
+  if (ch.distribution == SizeDistribution::uniform) {
+    for (const char* k : {"charge.diameter_min_m", "charge.diameter_max_m"})
+      if (!c.has_value(k))
+        throw InputError(k, "(not set)", "a diameter: size_distribution = \"uniform\" needs it");
+    ch.diameter_min_m = c.real("charge.diameter_min_m");
+    ch.diameter_max_m = c.real("charge.diameter_max_m");
+    if (ch.diameter_max_m < ch.diameter_min_m)
+      throw InputError("charge.diameter_max_m", num(ch.diameter_max_m),
+                       "at least charge.diameter_min_m = " + num(ch.diameter_min_m));
+    d_mean = 0.5 * (ch.diameter_min_m + ch.diameter_max_m);
+    d_max = ch.diameter_max_m;
+  } else if (ch.distribution == SizeDistribution::list) {
+    if (!c.has_value("charge.sizes_m") || !c.has_value("charge.counts"))
+      throw InputError("charge.sizes_m", "(not set)",
+                       "sizes_m and counts: size_distribution = \"list\" needs both");
+    ch.sizes_m = c.reals("charge.sizes_m");
+    ch.counts = c.integers("charge.counts");
+    if (ch.sizes_m.empty() || ch.sizes_m.size() != ch.counts.size())
+      throw InputError("charge.counts", c.text_of("charge.counts"),
+                       fmt::format("one count per size ({} sizes given)", ch.sizes_m.size()));
+    double total = 0, sum_d = 0;
+    d_max = 0;
+    for (std::size_t i = 0; i < ch.sizes_m.size(); ++i) {
+      total += static_cast<double>(ch.counts[i]);
+      sum_d += static_cast<double>(ch.counts[i]) * ch.sizes_m[i];
+      d_max = std::max(d_max, ch.sizes_m[i]);
+    }
+    if (total < 1) throw InputError("charge.counts", c.text_of("charge.counts"), "at least one ball");
+    d_mean = sum_d / total;
+  }
+  const double free_radius = radius - (l.count > 0 ? l.height_m : 0.0);
+  if (d_max >= free_radius)
+    throw InputError("charge.diameter_m", num(d_max),
+                     fmt::format("a ball diameter smaller than the free radius inside the lifters "
+                                 "({} m)",
+                                 num(free_radius)));
+  if (d_max >= s.drum.length_m)
+    throw InputError("charge.diameter_m", num(d_max), "a ball diameter smaller than mill.length_m");
+
+  // Drive.
+  auto& dr = s.drive;
+  dr.critical_speed_basis = c.string("drive.critical_speed_basis");
+  dr.critical_speed_rpm = geometry::critical_speed_rpm(
+      s.drum.inner_diameter_m, dr.critical_speed_basis == "ball_centre" ? d_mean : 0.0);
+  if (c.has_value("drive.speed_rpm") && c.has_value("drive.fraction_of_critical"))
+    throw InputError("drive.fraction_of_critical", c.text_of("drive.fraction_of_critical"),
+                     "to be unset when drive.speed_rpm is given (" + c.text_of("drive.speed_rpm") +
+                         "): give one of the two");
+  if (c.has_value("drive.speed_rpm"))
+    dr.speed_rpm = c.real("drive.speed_rpm");
+  else
+    dr.speed_rpm = (c.has_value("drive.fraction_of_critical") ? c.real("drive.fraction_of_critical")
+                                                              : 0.75) *
+                   dr.critical_speed_rpm;
+  dr.start_time_s = c.real("drive.start_time_s");
+  dr.ramp_time_s = c.real("drive.ramp_time_s");
+
+  // Contact.
+  s.normal_law = dem::normal_law_from_name(c.string("contact.normal_law"));
+  s.rolling_law = dem::rolling_law_from_name(c.string("contact.rolling_law"));
+  s.tangential_damping = c.boolean("contact.tangential_damping");
+  s.linear_stiffness_N_m = optional_real(c, "contact.linear_stiffness_N_m");
+  if (s.linear_stiffness_N_m && s.normal_law != dem::NormalLaw::linear)
+    throw InputError("contact.linear_stiffness_N_m", num(*s.linear_stiffness_N_m),
+                     "to be unset unless contact.normal_law = \"linear\"");
+  s.dt_s = optional_real(c, "contact.dt_s");
+  s.dt_fraction = c.real("contact.dt_fraction");
+  s.reference_speed_m_s = optional_real(c, "contact.reference_speed_m_s");
+  s.wall_merge_angle_deg = c.real("contact.wall_merge_angle_deg");
+  s.max_overlap_fraction = c.real("contact.max_overlap_fraction");
+  s.ball_ball = pair(c, "contact.ball_ball");
+  s.ball_liner = pair(c, "contact.ball_liner");
+
+  // Analysis and output.
+  s.torque.sample_rate_hz = c.real("analysis.sample_rate_hz");
+  s.torque.angle_bins = static_cast<int>(c.integer("analysis.angle_bins"));
+  s.torque.settling_time_s = c.real("analysis.settling_time_s");
+  s.torque.mode = c.string("analysis.sampling") == "instantaneous"
+                      ? analysis::SamplingMode::instantaneous
+                      : analysis::SamplingMode::interval_mean;
+  s.charge_shape_interval_s = c.real("analysis.charge_shape_interval_s");
+  const double drive_full = dr.start_time_s + dr.ramp_time_s;
+  if (s.torque.settling_time_s < drive_full)
+    throw InputError("analysis.settling_time_s", num(s.torque.settling_time_s),
+                     fmt::format("at least drive.start_time_s + drive.ramp_time_s = {} s (the "
+                                 "mill must be at full speed before averaging starts)",
+                                 num(drive_full)));
+  if (s.torque.settling_time_s >= s.end_time_s)
+    throw InputError("analysis.settling_time_s", num(s.torque.settling_time_s),
+                     fmt::format("less than run.end_time_s = {} s", num(s.end_time_s)));
+
+  const std::string dir = c.string("output.directory");
+  s.output.directory = dir.empty() ? std::filesystem::path("runs") / s.name : std::filesystem::path(dir);
+  s.output.vtk_interval_s = c.real("output.vtk_interval_s");
+  s.output.torque_full_rate = c.boolean("output.torque_full_rate");
+  s.output.energy_interval_s = c.real("output.energy_interval_s");
+  s.output.progress_interval_s = c.real("output.progress_interval_s");
+  return s;
+}
+
+}  // namespace millsim::sim

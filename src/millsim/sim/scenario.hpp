@@ -1,0 +1,83 @@
+// A Scenario: everything a run needs, built from a validated Config, with the cross-key checks
+// (inconsistent combinations) that a single key's range cannot express.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "millsim/analysis/torque_meter.hpp"
+#include "millsim/config/config.hpp"
+#include "millsim/dem/contact_law.hpp"
+#include "millsim/geometry/mill_geometry.hpp"
+
+namespace millsim::sim {
+
+enum class SizeDistribution { mono, uniform, list };
+
+struct ChargeSpec {
+  SizeDistribution distribution = SizeDistribution::mono;
+  double filling_fraction = 0.3;
+  double bed_porosity = 0.4;
+  double diameter_m = 0.02;
+  double diameter_min_m = 0.0, diameter_max_m = 0.0;
+  std::vector<double> sizes_m;
+  std::vector<long long> counts;
+  double placement_gap = 0.05;
+  long long max_balls = 2'000'000;
+};
+
+struct DriveSpec {
+  double speed_rpm = 0.0;
+  double critical_speed_rpm = 0.0;  // by the chosen basis
+  std::string critical_speed_basis;
+  double start_time_s = 0.0;
+  double ramp_time_s = 0.0;
+};
+
+struct OutputSpec {
+  std::filesystem::path directory;
+  double vtk_interval_s = 0.05;
+  bool torque_full_rate = true;
+  double energy_interval_s = 0.01;
+  double progress_interval_s = 1.0;
+};
+
+struct Scenario {
+  std::string name;                  // file stem
+  std::filesystem::path source;      // the scenario file
+  std::string canonical_text;        // every key with its value: hashed into the summary
+  double end_time_s = 0.0;
+  unsigned seed = 1;
+  int threads = 0;
+
+  geometry::DrumSpec drum;
+  std::filesystem::path liner_stl;   // empty: parametric
+  double liner_stl_unit_m = 1.0;
+  dem::Material ball_material, liner_material;
+  ChargeSpec charge;
+  DriveSpec drive;
+
+  dem::NormalLaw normal_law = dem::NormalLaw::hertz;
+  dem::RollingLaw rolling_law = dem::RollingLaw::epsd;
+  bool tangential_damping = true;
+  std::optional<double> linear_stiffness_N_m;
+  std::optional<double> dt_s;
+  double dt_fraction = 0.05;
+  std::optional<double> reference_speed_m_s;
+  double wall_merge_angle_deg = 10.0;
+  double max_overlap_fraction = 0.1;
+  dem::PairProperties ball_ball, ball_liner;
+
+  analysis::TorqueMeterSettings torque;
+  double charge_shape_interval_s = 0.02;
+  OutputSpec output;
+
+  double mill_radius_m() const { return 0.5 * drum.inner_diameter_m; }
+  double omega_rad_s() const;
+};
+
+Scenario build_scenario(const config::Config& cfg);
+
+}  // namespace millsim::sim

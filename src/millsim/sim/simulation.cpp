@@ -1,0 +1,378 @@
+#include "millsim/sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "millsim/analysis/charge_shape.hpp"
+#include "millsim/analysis/torque_meter.hpp"
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/geometry/stl.hpp"
+#include "millsim/io/csv.hpp"
+#include "millsim/io/json_file.hpp"
+#include "millsim/io/torque_csv.hpp"
+#include "millsim/io/vtk.hpp"
+#include "millsim/sim/charge.hpp"
+
+namespace millsim::sim {
+
+namespace {
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  if (s >= 3600) return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
+  if (s >= 60) return fmt::format("{}m{:02}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+// All wall meshes of the scenario in the mill's body frame.
+std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
+  std::vector<geometry::TriangleMesh> walls;
+  geometry::DrumSpec spec = s.drum;
+  if (!s.liner_stl.empty()) spec.lifters.count = 0;
+  geometry::MillMeshes m;
+  try {
+    m = geometry::build_drum(spec);
+  } catch (const InputError& e) {
+    // The mesher names DrumSpec fields; the user knows the scenario keys.
+    std::string key = e.key() == "max_facet_angle_deg" ? "facet_angle_deg" : e.key();
+    throw InputError("mill." + key, e.value(), e.expected());
+  }
+  if (!s.liner_stl.empty()) {
+    geometry::TriangleMesh liner = geometry::read_stl(s.liner_stl, s.liner_stl_unit_m);
+    liner.name = "liner";
+    walls.push_back(std::move(liner));
+  } else {
+    m.shell.name = "shell";
+    walls.push_back(std::move(m.shell));
+    if (!m.lifters.triangles.empty()) {
+      m.lifters.name = "lifters";
+      walls.push_back(std::move(m.lifters));
+    }
+  }
+  if (!m.end_walls.triangles.empty()) {
+    m.end_walls.name = "end_walls";
+    walls.push_back(std::move(m.end_walls));
+  }
+  return walls;
+}
+
+}  // namespace
+
+Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
+  const Scenario& s = scenario_;
+  std::vector<geometry::TriangleMesh> walls = wall_meshes(s);
+  const std::vector<double> diameters = ball_diameters(s);
+  dem::Balls balls = place_charge(s, diameters);
+
+  // Reference impact speed and the contact laws of the two pairs.
+  const double R = s.mill_radius_m();
+  const double v_ref = s.reference_speed_m_s.value_or(
+      s.omega_rad_s() * R + std::sqrt(2.0 * kStandardGravity_m_s2 * s.drum.inner_diameter_m));
+  const double d_min = *std::min_element(diameters.begin(), diameters.end());
+  const double r_min = 0.5 * d_min;
+  const double m_min = s.ball_material.density_kg_m3 * kPi / 6.0 * d_min * d_min * d_min;
+  dem::PairLaw hertz_bb = dem::make_pair_law(dem::NormalLaw::hertz, s.rolling_law, s.ball_material,
+                                             s.ball_material, s.ball_ball, 0.0, s.tangential_damping);
+  const double tc_hertz_bb = dem::contact_time_s(hertz_bb, 0.5 * r_min, 0.5 * m_min, v_ref);
+  double k_linear = 0.0;
+  if (s.normal_law == dem::NormalLaw::linear)
+    k_linear = s.linear_stiffness_N_m.value_or(0.5 * m_min * kPi * kPi / (tc_hertz_bb * tc_hertz_bb));
+  const dem::PairLaw bb = dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material,
+                                             s.ball_material, s.ball_ball, k_linear, s.tangential_damping);
+  const dem::PairLaw bw = dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material,
+                                             s.liner_material, s.ball_liner, k_linear, s.tangential_damping);
+  const double tc = std::min(dem::contact_time_s(bb, 0.5 * r_min, 0.5 * m_min, v_ref),
+                             dem::contact_time_s(bw, r_min, m_min, v_ref));
+  const double dt = s.dt_s.value_or(s.dt_fraction * tc);
+
+  dem::DemSettings settings;
+  settings.dt_s = dt;
+  settings.wall_merge_angle_deg = s.wall_merge_angle_deg;
+  settings.max_overlap_fraction = s.max_overlap_fraction;
+  Vec3 lo(-R, -R, 0.0), hi(R, R, s.drum.length_m);
+  for (const auto& w : walls)
+    for (const Vec3& p : w.nodes_m) {
+      // The domain must hold the mill at any rotation: use the radius in the cross-section.
+      const double r = std::hypot(p.x(), p.y());
+      lo = lo.cwiseMin(Vec3(-r, -r, p.z()));
+      hi = hi.cwiseMax(Vec3(r, r, p.z()));
+    }
+  const double margin = 0.05 * (hi - lo).maxCoeff() + *std::max_element(diameters.begin(), diameters.end());
+  settings.domain_lower_m = lo - Vec3::Constant(margin);
+  settings.domain_upper_m = hi + Vec3::Constant(margin);
+
+  info_.balls = balls.size();
+  for (double m : balls.mass_kg) info_.ball_mass_kg += m;
+  info_.diameter_min_m = d_min;
+  info_.diameter_max_m = *std::max_element(diameters.begin(), diameters.end());
+  double sum_d = 0.0, v_balls = 0.0;
+  for (double d : diameters) {
+    sum_d += d;
+    v_balls += kPi / 6.0 * d * d * d;
+  }
+  info_.diameter_mean_m = sum_d / static_cast<double>(diameters.size());
+  info_.filling_fraction = v_balls / ((1.0 - s.charge.bed_porosity) * kPi * R * R * s.drum.length_m);
+  info_.critical_speed_rpm = s.drive.critical_speed_rpm;
+  info_.speed_rpm = s.drive.speed_rpm;
+  info_.contact_time_s = tc;
+  info_.reference_speed_m_s = v_ref;
+  info_.dt_s = dt;
+  info_.steps = static_cast<long long>(std::ceil(s.end_time_s / dt - 1e-9));
+  for (const auto& w : walls) info_.wall_triangles += w.triangles.size();
+  const int threads = s.threads > 0 ? s.threads : thread_count();
+  info_.estimated_wall_time_s = static_cast<double>(info_.steps) * static_cast<double>(info_.balls) *
+                                kEstimatedSecondsPerBallStep / std::max(1, threads);
+
+  drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
+  dem_ = std::make_unique<dem::DemSystem>(std::move(balls), bb, bw, std::move(walls), settings);
+}
+
+Simulation::~Simulation() = default;
+
+nlohmann::json Simulation::run(const RunOptions& options) {
+  namespace fs = std::filesystem;
+  const Scenario& s = scenario_;
+  dem::DemSystem& dem = *dem_;
+  const fs::path out = options.out_dir;
+  std::error_code ec;
+  fs::create_directories(out / "vtk", ec);
+  if (ec) throw Error(fmt::format("cannot create the output folder {}: {}", out.string(), ec.message()));
+  {
+    std::FILE* probe = std::fopen((out / ".write_test").string().c_str(), "w");
+    if (!probe || std::fputs("ok", probe) < 0 || std::fclose(probe) != 0)
+      throw Error("the output folder " + out.string() + " is not writable");
+    fs::remove(out / ".write_test", ec);
+  }
+  // A stale summary from an earlier run must not pass for this run's result.
+  fs::remove(out / "summary.json", ec);
+  {
+    std::FILE* f = std::fopen((out / "scenario.toml").string().c_str(), "w");
+    if (!f) throw Error("cannot write " + (out / "scenario.toml").string());
+    std::fputs(("# Every key of the run's scenario, defaults included (" + s.source.string() + ")\n").c_str(), f);
+    std::fputs(s.canonical_text.c_str(), f);
+    std::fclose(f);
+  }
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double dt = dem.dt_s();
+  const long long total_steps = info_.steps;
+
+  analysis::TorqueMeter meter(s.torque);
+  analysis::ChargeShapeSettings shape_settings;
+  shape_settings.mill_radius_m = s.mill_radius_m();
+  shape_settings.rotation_sign = drive_.omega_rad_s >= 0 ? 1 : -1;
+  analysis::ChargeShape shape(shape_settings);
+
+  io::CsvWriter torque_csv(out / "torque.csv", {"time_s", "angle_deg", "torque_Nm"});
+  std::unique_ptr<io::CsvWriter> full_csv;
+  if (s.output.torque_full_rate)
+    full_csv = std::make_unique<io::CsvWriter>(out / "torque_full.csv",
+                                               std::vector<std::string>{"time_s", "angle_deg", "torque_Nm"});
+  io::CsvWriter energy_csv(out / "energy.csv",
+                           {"time_s", "drive_work_J", "kinetic_J", "potential_J", "elastic_J",
+                            "dissipated_normal_J", "dissipated_tangential_J", "dissipated_rolling_J",
+                            "balance_residual_J"});
+  io::PvdSeries series(out / "series.pvd");
+
+  dem.set_wall_motion(0.0, 0.0);
+  dem.initialise();
+  meter.start(0.0, 0.0);
+  const dem::EnergyBudget e0 = dem.energy();
+  dem::EnergyBudget e_drive_start = e0;
+  bool drive_started = s.drive.start_time_s <= 0.0;
+
+  auto residual = [&](const dem::EnergyBudget& a, const dem::EnergyBudget& b) {
+    const double supplied = b.drive_work_J - a.drive_work_J;
+    const double accounted = (b.kinetic_J - a.kinetic_J) + (b.potential_J - a.potential_J) +
+                             (b.elastic_J - a.elastic_J) +
+                             (b.dissipated_normal_J - a.dissipated_normal_J) +
+                             (b.dissipated_tangential_J - a.dissipated_tangential_J) +
+                             (b.dissipated_rolling_J - a.dissipated_rolling_J);
+    return supplied - accounted;
+  };
+  auto write_energy = [&](double t) {
+    const dem::EnergyBudget e = dem.energy();
+    energy_csv.write_row({t, e.drive_work_J, e.kinetic_J, e.potential_J - e0.potential_J, e.elastic_J,
+                    e.dissipated_normal_J, e.dissipated_tangential_J, e.dissipated_rolling_J,
+                    residual(e0, e)});
+  };
+  int frame = 0;
+  auto write_frame = [&](double t) {
+    const dem::Balls& b = dem.balls();
+    std::vector<Vec3> contact_force(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i)
+      contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);
+    const std::string balls_name = fmt::format("vtk/balls_{:06}.vtp", frame);
+    io::write_vtp_points(out / balls_name, b.position_m, {{"radius_m", b.radius_m}},
+                         {{"velocity_m_s", b.velocity_m_s}, {"omega_rad_s", b.omega_rad_s},
+                          {"contact_force_N", contact_force}});
+    // The mill surfaces, turned to the current angle, as one polydata.
+    const Mat3 rot = dem::rotation_z(dem.wall_angle_rad());
+    std::vector<Vec3> nodes;
+    std::vector<geometry::Triangle> tris;
+    std::vector<double> part;
+    for (std::size_t w = 0; w < dem.walls_body_frame().size(); ++w) {
+      const auto& m = dem.walls_body_frame()[w];
+      const Index base = static_cast<Index>(nodes.size());
+      for (const Vec3& p : m.nodes_m) {
+        nodes.push_back(rot * p);
+        part.push_back(static_cast<double>(w));
+      }
+      for (const auto& t3 : m.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
+    }
+    const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", frame);
+    io::write_vtp_surface(out / mill_name, nodes, tris, {{"surface_id", part}});
+    series.add(t, balls_name, "balls");
+    series.add(t, mill_name, "mill");
+    ++frame;
+  };
+
+  double next_energy = 0.0, next_frame = 0.0, next_shape = s.torque.settling_time_s;
+  if (s.output.vtk_interval_s > 0) {
+    write_frame(0.0);
+    next_frame = s.output.vtk_interval_s;
+  }
+  write_energy(0.0);
+  next_energy = s.output.energy_interval_s;
+
+  std::size_t written_samples = 0;
+  double pair_contacts_sum = 0.0;
+  long long contact_samples = 0;
+  auto last_progress = wall_start;
+  const bool tty = isatty(fileno(stderr));
+  bool interrupted = false;
+  long long step = 0;
+  double t = 0.0;
+  while (step < total_steps) {
+    if (options.stop_requested && options.stop_requested->load()) {
+      interrupted = true;
+      break;
+    }
+    ++step;
+    t = static_cast<double>(step) * dt;
+    const double angle = drive_.angle_at(t);
+    dem.step(angle, drive_.omega_at(t));
+    const double torque = dem.drive_torque_Nm();
+    meter.add(t, dt, angle, torque);
+    if (full_csv) full_csv->write_row({t, std::fmod(angle * kDegPerRad, 360.0), torque});
+    const auto& samples = meter.samples();
+    for (; written_samples < samples.size(); ++written_samples) {
+      const auto& smp = samples[written_samples];
+      torque_csv.write_row({smp.time_s, std::fmod(smp.angle_rad * kDegPerRad, 360.0), smp.torque_Nm});
+    }
+    if (!drive_started && t >= s.drive.start_time_s) {
+      drive_started = true;
+      e_drive_start = dem.energy();
+    }
+    if (t >= next_shape) {
+      const dem::Balls& b = dem.balls();
+      shape.add_snapshot(b.position_m, b.radius_m);
+      pair_contacts_sum += static_cast<double>(dem.pair_contacts());
+      ++contact_samples;
+      next_shape += s.charge_shape_interval_s;
+    }
+    if (t >= next_energy - 1e-12) {
+      write_energy(t);
+      next_energy += s.output.energy_interval_s;
+    }
+    if (s.output.vtk_interval_s > 0 && t >= next_frame - 1e-12) {
+      write_frame(t);
+      next_frame += s.output.vtk_interval_s;
+    }
+    if (options.progress) {
+      const auto now = std::chrono::steady_clock::now();
+      const double since = std::chrono::duration<double>(now - last_progress).count();
+      if (since >= s.output.progress_interval_s || step == total_steps) {
+        last_progress = now;
+        const double elapsed = std::chrono::duration<double>(now - wall_start).count();
+        const double rate = static_cast<double>(step) / std::max(elapsed, 1e-9);
+        const double frac = static_cast<double>(step) / static_cast<double>(total_steps);
+        const int bar = static_cast<int>(frac * 30);
+        std::fprintf(stderr, "%s[%s%s] t = %.3f / %.3f s  %5.1f%%  %.3g steps/s  ETA %s%s",
+                     tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
+                     std::string(static_cast<std::size_t>(30 - bar), '.').c_str(), t, s.end_time_s,
+                     100.0 * frac, rate,
+                     duration_text(static_cast<double>(total_steps - step) / rate).c_str(),
+                     tty ? "   " : "\n");
+        std::fflush(stderr);
+      }
+    }
+  }
+  if (options.progress && tty) std::fprintf(stderr, "\n");
+  torque_csv.flush();
+  if (full_csv) full_csv->flush();
+  write_energy(t);
+  energy_csv.flush();
+  if (s.output.vtk_interval_s > 0 && frame > 0) write_frame(t);
+
+  // Results.
+  const analysis::TorqueResult tr = meter.result();
+  io::write_torque_by_angle(out / "torque_by_angle.csv", tr);
+  const analysis::ChargeShapeResult cs = shape.result();
+  const dem::EnergyBudget e_end = dem.energy();
+  const double drive_work = e_end.drive_work_J - e_drive_start.drive_work_J;
+  const double balance_error =
+      drive_started && drive_work > 0.0 ? std::abs(residual(e_drive_start, e_end)) / drive_work
+                                        : std::numeric_limits<double>::quiet_NaN();
+  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const int threads = thread_count();
+
+  nlohmann::json j;
+  j["millsim_version"] = MILLSIM_VERSION;
+  j["scenario"] = s.source.string();
+  j["scenario_hash"] = fmt::format("{:016x}", fnv1a(s.canonical_text));
+  j["completed"] = !interrupted;
+  j["end_time_s"] = t;
+  j["steps"] = step;
+  j["dt_s"] = dt;
+  j["contact_time_s"] = info_.contact_time_s;
+  j["wall_time_s"] = wall_time;
+  j["threads"] = threads;
+  j["balls"] = info_.balls;
+  j["ball_mass_kg"] = info_.ball_mass_kg;
+  j["filling_fraction"] = info_.filling_fraction;
+  j["speed_rpm"] = s.drive.speed_rpm;
+  j["critical_speed_rpm"] = s.drive.critical_speed_rpm;
+  j["fraction_of_critical"] = s.drive.speed_rpm / s.drive.critical_speed_rpm;
+  j["torque_mean_Nm"] = tr.mean_torque_Nm;
+  j["torque_std_Nm"] = tr.torque_std_Nm;
+  j["power_net_W"] = tr.power_W;
+  j["torque_valid"] = tr.valid;
+  j["revolutions_averaged"] = tr.revolutions;
+  j["averaging_window_s"] = {tr.window_start_s, tr.window_end_s};
+  j["torque_samples"] = tr.sample_count;
+  j["toe_angle_deg"] = cs.toe_deg;
+  j["shoulder_angle_deg"] = cs.shoulder_deg;
+  j["charge_shape_valid"] = cs.valid;
+  j["energy_balance_error"] = balance_error;
+  j["energy_J"] = {{"drive_work", drive_work},
+                   {"kinetic_change", e_end.kinetic_J - e_drive_start.kinetic_J},
+                   {"potential_change", e_end.potential_J - e_drive_start.potential_J},
+                   {"elastic_change", e_end.elastic_J - e_drive_start.elastic_J},
+                   {"dissipated_normal", e_end.dissipated_normal_J - e_drive_start.dissipated_normal_J},
+                   {"dissipated_tangential",
+                    e_end.dissipated_tangential_J - e_drive_start.dissipated_tangential_J},
+                   {"dissipated_rolling", e_end.dissipated_rolling_J - e_drive_start.dissipated_rolling_J}};
+  j["pair_contacts_mean"] = contact_samples > 0 ? pair_contacts_sum / static_cast<double>(contact_samples) : 0.0;
+  j["ball_steps_per_s"] = static_cast<double>(step) * static_cast<double>(info_.balls) / std::max(wall_time, 1e-9);
+  j["neighbour_rebuilds"] = dem.neighbour_rebuilds();
+  io::write_json_atomic(out / "summary.json", j);
+  return j;
+}
+
+}  // namespace millsim::sim

@@ -1,0 +1,36 @@
+// Triangles binned into a uniform grid, each cell listing every triangle that comes within a
+// given reach of it, so that a sphere of radius <= reach needs to look at one cell only.
+#pragma once
+
+#include <vector>
+
+#include "millsim/core/types.hpp"
+#include "millsim/geometry/surface.hpp"
+
+namespace millsim::spatial {
+
+struct TriangleRef {
+  Index surface;   // which mesh
+  Index triangle;  // triangle within that mesh
+};
+
+class TriangleGrid {
+ public:
+  TriangleGrid() = default;
+  // meshes: in the frame the grid lives in (the body frame of a rigid wall).
+  TriangleGrid(const std::vector<const geometry::TriangleMesh*>& meshes, double reach_m,
+               double cell_m);
+
+  // Triangles that may lie within `reach` of point p (empty outside the grid).
+  std::pair<const TriangleRef*, const TriangleRef*> candidates(const Vec3& p) const;
+  std::size_t cell_count() const { return start_.empty() ? 0 : start_.size() - 1; }
+
+ private:
+  Vec3 lower_ = Vec3::Zero();
+  double cell_m_ = 1.0;
+  std::array<int, 3> dims_{};
+  std::vector<Index> start_;
+  std::vector<TriangleRef> refs_;
+};
+
+}  // namespace millsim::spatial

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: tests/unit/<module>/*.cpp, one executable per module.
+file(GLOB MODULE_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(dir ${MODULE_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(module ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(sources)
+      add_executable(unit_${module} ${sources})
+      target_compile_options(unit_${module} PRIVATE ${MILLSIM_WARNINGS})
+      target_link_libraries(unit_${module} PRIVATE millsim_lib GTest::gtest_main)
+      target_compile_definitions(unit_${module} PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      gtest_discover_tests(unit_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+    endif()
+  endif()
+endforeach()
+
+# Verification tests: physics against analytic or published references.
+file(GLOB VERIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
+if(VERIFICATION_SOURCES)
+  add_executable(verification ${VERIFICATION_SOURCES})
+  target_compile_options(verification PRIVATE ${MILLSIM_WARNINGS})
+  target_link_libraries(verification PRIVATE millsim_lib GTest::gtest_main)
+  target_compile_definitions(verification PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(verification PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+endif()
+
+# Command-line tests: the real binary on real and broken scenarios.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:millsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endforeach()

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# A short dry-mill run through the real binary: every output file is there and well formed.
+set -u
+bin="$1"; src="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+"$bin" --version | grep -q "millsim" || fail "--version"
+"$bin" --help >/dev/null || fail "--help"
+"$bin" info "$src/cases/sala/dry.toml" | grep -q "1367 balls" || fail "info: default charge is not 1367 balls"
+"$bin" run "$src/cases/sala/dry.toml" --out "$tmp/run" --quiet --end-time 0.35 \
+  --set charge.filling_fraction=0.05 --set contact.dt_fraction=0.1 --set drive.start_time_s=0.1 \
+  --set drive.ramp_time_s=0.05 --set analysis.settling_time_s=0.2 --set output.vtk_interval_s=0.1 \
+  > "$tmp/stdout" 2> "$tmp/stderr" || fail "run failed: $(cat "$tmp/stderr")"
+for f in summary.json torque.csv torque_full.csv torque_by_angle.csv energy.csv series.pvd scenario.toml; do
+  [[ -s "$tmp/run/$f" ]] || fail "missing $f"
+done
+[[ "$(head -1 "$tmp/run/torque.csv")" == "time_s,angle_deg,torque_Nm" ]] || fail "torque.csv header"
+[[ "$(head -1 "$tmp/run/torque_by_angle.csv")" == "angle_deg,torque_Nm,samples" ]] || fail "torque_by_angle.csv header"
+rows=$(($(wc -l < "$tmp/run/torque_by_angle.csv") - 1))
+[[ $rows -eq 180 ]] || fail "torque_by_angle.csv has $rows rows, expected 180"
+/usr/bin/python3 - "$tmp/run" <<'PY' || fail "summary.json"
+import json, sys, os
+run = sys.argv[1]
+s = json.load(open(os.path.join(run, "summary.json")))
+need = ["torque_mean_Nm", "power_net_W", "speed_rpm", "critical_speed_rpm", "balls", "ball_mass_kg",
+        "toe_angle_deg", "shoulder_angle_deg", "energy_balance_error", "steps", "dt_s", "wall_time_s",
+        "millsim_version"]
+missing = [k for k in need if k not in s]
+assert not missing, f"summary lacks {missing}"
+assert s["completed"] is True
+assert s["balls"] == 228, s["balls"]
+# The sampled series: 100 Hz from t = 0.
+import csv
+rows = list(csv.DictReader(open(os.path.join(run, "torque.csv"))))
+assert abs(float(rows[1]["time_s"]) - float(rows[0]["time_s"]) - 0.01) < 1e-9
+# Every VTK file listed in the series exists.
+import re
+pvd = open(os.path.join(run, "series.pvd")).read()
+files = re.findall(r'file="([^"]+)"', pvd)
+assert files and all(os.path.exists(os.path.join(run, f)) for f in files)
+PY
+echo "short run: all outputs present and well formed"

@@ -1,0 +1,116 @@
+// The DEM gathers forces per ball in a fixed order, so a run must give bitwise the same state on
+// one thread and on two: a random polydisperse packing settling in a slowly turning box.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <random>
+#include <vector>
+
+#include "millsim/core/parallel.hpp"
+#include "millsim/dem/contact_law.hpp"
+#include "millsim/dem/system.hpp"
+#include "millsim/geometry/surface.hpp"
+
+namespace {
+
+using millsim::Vec3;
+using millsim::geometry::TriangleMesh;
+using namespace millsim::dem;
+
+constexpr double kBox_m = 0.06;
+constexpr int kSteps = 500;
+constexpr double kOmega_rad_s = 2.0;
+
+// Two triangles over the rectangle corner + s u + t v (s, t in [0, 1]), facing along u x v.
+TriangleMesh quad(const std::string& name, const Vec3& corner, const Vec3& u, const Vec3& v) {
+  return {name, {corner, corner + u, corner + u + v, corner + v}, {{0, 1, 2}, {0, 2, 3}}};
+}
+
+// Floor y = 0 and four side walls of the box [0, kBox_m]³, all facing inwards.
+std::vector<TriangleMesh> box() {
+  const double b = kBox_m;
+  const Vec3 ex = b * Vec3::UnitX(), ey = b * Vec3::UnitY(), ez = b * Vec3::UnitZ();
+  return {quad("floor", Vec3::Zero(), ez, ex), quad("x0", Vec3::Zero(), ey, ez),
+          quad("x1", ex, ez, ey), quad("z0", Vec3::Zero(), ex, ey), quad("z1", ez, ey, ex)};
+}
+
+Balls random_packing() {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> radius(0.0035, 0.0045), unit(-1.0, 1.0);
+  Balls balls;
+  constexpr double spacing = 0.0092;  // > the largest diameter: no initial overlaps
+  for (int iy = 0; iy < 6; ++iy)
+    for (int iz = 0; iz < 5; ++iz)
+      for (int ix = 0; ix < 5; ++ix) {
+        const Vec3 p(0.0050 + ix * spacing, 0.0047 + iy * spacing, 0.0050 + iz * spacing);
+        balls.add(p, radius(rng), 7800.0, Vec3(unit(rng), unit(rng), unit(rng)),
+                  100.0 * Vec3(unit(rng), unit(rng), unit(rng)));
+      }
+  return balls;
+}
+
+struct RunResult {
+  Balls balls;
+  std::size_t most_pair_contacts = 0, most_wall_contacts = 0;
+  long long rebuilds = 0;
+  double drive_torque_Nm = 0.0;
+};
+
+RunResult run(int threads) {
+  millsim::set_thread_count(threads);
+  EXPECT_EQ(millsim::thread_count(), threads);
+  Material soft;  // soft enough for a 2 µs step with many collisions in 1 ms
+  soft.youngs_modulus_Pa = 5e8;
+  soft.poisson_ratio = 0.3;
+  soft.density_kg_m3 = 7800.0;
+  const PairLaw law = make_pair_law(NormalLaw::hertz, RollingLaw::epsd, soft, soft,
+                                    PairProperties{0.5, 0.4, 0.05, 0.3});
+  DemSettings settings;
+  settings.dt_s = 2e-6;
+  settings.domain_lower_m = Vec3::Constant(-0.1);
+  settings.domain_upper_m = Vec3::Constant(0.2);
+  DemSystem system(random_packing(), law, law, box(), settings);
+  system.set_wall_motion(0.0, kOmega_rad_s);
+  system.initialise();
+  RunResult r;
+  for (int s = 1; s <= kSteps; ++s) {
+    system.step(kOmega_rad_s * s * settings.dt_s, kOmega_rad_s);
+    r.most_pair_contacts = std::max(r.most_pair_contacts, system.pair_contacts());
+    r.most_wall_contacts = std::max(r.most_wall_contacts, system.wall_contacts());
+  }
+  r.balls = system.balls();
+  r.rebuilds = system.neighbour_rebuilds();
+  r.drive_torque_Nm = system.drive_torque_Nm();
+  return r;
+}
+
+bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(DemThreads, ResultsDoNotDependOnThreadCount) {
+  const int previous = millsim::thread_count();
+  const RunResult one = run(1);
+  const RunResult two = run(2);
+  millsim::set_thread_count(previous);
+
+  // The run must exercise what could break determinism: contacts, walls, list rebuilds.
+  EXPECT_GE(one.most_pair_contacts, 10u);
+  EXPECT_GE(one.most_wall_contacts, 3u);
+  EXPECT_GT(one.rebuilds, 1);
+
+  EXPECT_TRUE(bitwise_equal(one.balls.position_m, two.balls.position_m));
+  EXPECT_TRUE(bitwise_equal(one.balls.velocity_m_s, two.balls.velocity_m_s));
+  EXPECT_TRUE(bitwise_equal(one.balls.omega_rad_s, two.balls.omega_rad_s));
+  EXPECT_TRUE(bitwise_equal(one.balls.force_N, two.balls.force_N));
+  EXPECT_EQ(std::memcmp(&one.drive_torque_Nm, &two.drive_torque_Nm, sizeof(double)), 0);
+  EXPECT_EQ(one.most_pair_contacts, two.most_pair_contacts);
+  EXPECT_EQ(one.rebuilds, two.rebuilds);
+  std::printf("[threads] most pair contacts %zu, most wall contacts %zu, rebuilds %lld\n",
+              one.most_pair_contacts, one.most_wall_contacts, one.rebuilds);
+}
+
+}  // namespace
