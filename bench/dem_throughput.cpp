@@ -3,10 +3,12 @@
 // time.
 //
 // The mill is settled once per process (a static fixture): the charge falls and settles with the
-// mill at rest, the drive ramps up, then the mill turns at full speed for a while. To keep that
-// start-up short the bench shortens the rest and the ramp (kSettleOverrides) and turns for
-// MILLSIM_BENCH_SPIN_S seconds (environment, default kDefaultSpinTime_s) at full speed. Every
-// timed run starts from a copy of that state, so all thread counts see the same charge.
+// mill at rest, the drive ramps up, then the mill turns at full speed for a while. The bench needs
+// a charge in steady rotation, not the scenario's exact history, so it shortens the rest and the
+// ramp (kSettleOverrides) and then turns for MILLSIM_BENCH_SPIN_S seconds (environment, default
+// kDefaultSpinTime_s) at full speed, on MILLSIM_BENCH_SETTLE_THREADS threads (default: the OpenMP
+// default). Every timed run starts from a copy of that state, so all thread counts see the same
+// charge. The fixture prints its contact count, to compare with a full-length run.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -25,18 +27,17 @@ namespace {
 
 using millsim::bench::DrivenMill;
 
-// Rest and ramp shortened from the scenario's 0.4 s + 0.2 s: the lattice-placed charge of 20 mm
-// balls has fallen and come to rest within 0.2 s, and a 0.1 s ramp is still gentle (the charge
-// needs far longer than that to reach its steady shape).
+// Rest and ramp shortened from the scenario's 0.4 s + 0.2 s: the balls start a few millimetres
+// apart in the lower part of the drum and need well under 0.2 s to fall onto each other.
 const std::vector<std::string> kSettleOverrides = {"drive.start_time_s=0.2",
                                                    "drive.ramp_time_s=0.1"};
 // Time at full speed before timing: half a revolution at 57.9 rpm, enough for the shoulder and
 // the cascade to form, so that the contact count is that of the running mill.
 constexpr double kDefaultSpinTime_s = 0.5;
 
-double spin_time_s() {
-  const char* env = std::getenv("MILLSIM_BENCH_SPIN_S");
-  if (env == nullptr || *env == '\0') return kDefaultSpinTime_s;
+double env_number(const char* name, double fallback) {
+  const char* env = std::getenv(name);
+  if (env == nullptr || *env == '\0') return fallback;
   return std::stod(env);
 }
 
@@ -47,8 +48,11 @@ const DrivenMill& settled_mill() {
     millsim::sim::Scenario scenario =
         millsim::sim::build_scenario(millsim::config::load_config(path, kSettleOverrides));
     const millsim::sim::Simulation simulation(std::move(scenario));
+    const int default_threads = millsim::thread_count();
+    millsim::set_thread_count(static_cast<int>(env_number("MILLSIM_BENCH_SETTLE_THREADS", 0.0)));
     DrivenMill m(simulation);
-    const double t_end_s = m.drive().start_time_s + m.drive().ramp_time_s + spin_time_s();
+    const double t_end_s = m.drive().start_time_s + m.drive().ramp_time_s +
+                           env_number("MILLSIM_BENCH_SPIN_S", kDefaultSpinTime_s);
     const auto start = std::chrono::steady_clock::now();
     m.advance_to(t_end_s);
     const double wall_s =
@@ -58,6 +62,7 @@ const DrivenMill& settled_mill() {
                  "%d threads): %zu pair + %zu wall contacts\n",
                  m.dem().balls().size(), m.time_s(), m.step(), wall_s, millsim::thread_count(),
                  m.dem().pair_contacts(), m.dem().wall_contacts());
+    millsim::set_thread_count(default_threads);
     return m;
   }();
   return mill;

@@ -24,11 +24,14 @@ using namespace millsim::dem::testing;
 
 // Hertz theory is the exact solution of the contact law integrated here; what separates the run
 // from it is the time step (t_c/200: velocity-Verlet error O((dt/t_c)^2) ~ 1e-4 on F_max and t_c)
-// and sampling the peak at step ends (relative error ~ (π dt / t_c)^2 ~ 1e-4). The benchmark's
-// acceptance band of 2 % is thus a loose bound, kept because it is the published criterion.
+// and sampling the peak at step ends (relative error ~ (π dt / t_c)^2 ~ 1e-4). The required 2 %
+// (the acceptance band of the issue) is thus a loose bound; measured errors are ~1e-4.
 constexpr double kHertzTolerance = 0.02;
 // Chung & Ooi and benchmarks.md quote F_max and t_c to three or four digits.
 constexpr double kPublishedRounding = 0.005;
+// Without damping velocity Verlet conserves the energy of the impact to O((dt/t_c)^2): the
+// rebound speed equals the impact speed to better than 1e-4 (measured 1e-7).
+constexpr double kElasticRebound = 1e-4;
 constexpr double kStepsPerContact = 200.0;
 constexpr double kApproachSteps = 5.0;  // free flight before the contact starts
 
@@ -59,22 +62,25 @@ void check_head_on(const HeadOnCase& c) {
   balls.add(Vec3(kRadius_m + 0.5 * gap, 0.0, 0.0), kRadius_m, c.material.density_kg_m3,
             Vec3(-kSpeed_m_s, 0.0, 0.0));
   const PairProperties props{1.0, 0.35, 0.0, 0.0};  // elastic: e = 1; μ = 0.35 (head-on: unused)
-  const PairLaw law = make_pair_law(NormalLaw::hertz, RollingLaw::none, c.material, c.material, props);
+  const PairLaw law =
+      make_pair_law(NormalLaw::hertz, RollingLaw::none, c.material, c.material, props);
   DemSystem system(balls, law, law, {}, settings_without_gravity(dt, 0.1));
   system.initialise();
-  const ImpactRecord rec = run_impact(system, pair_overlap_m, 10 * static_cast<long>(kStepsPerContact));
+  const ImpactRecord rec =
+      run_impact(system, pair_overlap_m, 10 * static_cast<long>(kStepsPerContact));
   ASSERT_TRUE(rec.separated);
 
   const double force_error = rec.peak_force_N / ref.peak_force_N - 1.0;
   const double time_error = rec.duration_s() / ref.contact_time_s - 1.0;
-  std::printf("[chung-ooi 1] %-10s F_max %.4g N (Hertz %.4g, %+.2e)  t_c %.4g us (Hertz %.4g, %+.2e)\n",
-              c.material.name.c_str(), rec.peak_force_N, ref.peak_force_N, force_error,
-              rec.duration_s() * 1e6, ref.contact_time_s * 1e6, time_error);
+  std::printf(
+      "[chung-ooi 1] %-10s F_max %.4g N (Hertz %.4g, %+.2e)  t_c %.4g us (Hertz %.4g, %+.2e)\n",
+      c.material.name.c_str(), rec.peak_force_N, ref.peak_force_N, force_error,
+      rec.duration_s() * 1e6, ref.contact_time_s * 1e6, time_error);
   EXPECT_LT(std::abs(force_error), kHertzTolerance);
   EXPECT_LT(std::abs(time_error), kHertzTolerance);
   // Elastic: each sphere leaves with its impact speed reversed (energy conservation).
-  EXPECT_NEAR(system.balls().velocity_m_s[0].x(), -kSpeed_m_s, kHertzTolerance * kSpeed_m_s);
-  EXPECT_NEAR(system.balls().velocity_m_s[1].x(), kSpeed_m_s, kHertzTolerance * kSpeed_m_s);
+  EXPECT_NEAR(system.balls().velocity_m_s[0].x(), -kSpeed_m_s, kElasticRebound * kSpeed_m_s);
+  EXPECT_NEAR(system.balls().velocity_m_s[1].x(), kSpeed_m_s, kElasticRebound * kSpeed_m_s);
 }
 
 TEST(ChungOoiTest1, ElasticHeadOnImpactOfTwoSpheresMatchesHertz) {
@@ -106,17 +112,19 @@ void check_on_plane(const HeadOnCase& c) {
   DemSystem system(balls, law, law, {floor_plane(0.5)}, settings_without_gravity(dt, 0.6));
   system.set_wall_motion(0.0, 0.0);
   system.initialise();
-  const ImpactRecord rec = run_impact(system, floor_overlap_m, 10 * static_cast<long>(kStepsPerContact));
+  const ImpactRecord rec =
+      run_impact(system, floor_overlap_m, 10 * static_cast<long>(kStepsPerContact));
   ASSERT_TRUE(rec.separated);
 
   const double force_error = rec.peak_force_N / ref.peak_force_N - 1.0;
   const double time_error = rec.duration_s() / ref.contact_time_s - 1.0;
-  std::printf("[chung-ooi 2] %-10s F_max %.4g N (Hertz %.4g, %+.2e)  t_c %.4g us (Hertz %.4g, %+.2e)\n",
-              c.material.name.c_str(), rec.peak_force_N, ref.peak_force_N, force_error,
-              rec.duration_s() * 1e6, ref.contact_time_s * 1e6, time_error);
+  std::printf(
+      "[chung-ooi 2] %-10s F_max %.4g N (Hertz %.4g, %+.2e)  t_c %.4g us (Hertz %.4g, %+.2e)\n",
+      c.material.name.c_str(), rec.peak_force_N, ref.peak_force_N, force_error,
+      rec.duration_s() * 1e6, ref.contact_time_s * 1e6, time_error);
   EXPECT_LT(std::abs(force_error), kHertzTolerance);
   EXPECT_LT(std::abs(time_error), kHertzTolerance);
-  EXPECT_NEAR(system.balls().velocity_m_s[0].y(), kSpeed_m_s, kHertzTolerance * kSpeed_m_s);
+  EXPECT_NEAR(system.balls().velocity_m_s[0].y(), kSpeed_m_s, kElasticRebound * kSpeed_m_s);
 }
 
 TEST(ChungOoiTest2, ElasticImpactOfSphereOnRigidPlaneMatchesHertz) {
@@ -168,8 +176,8 @@ Rebound impact_on_plane(const Material& m, const PairLaw& law, double incidence_
 
 // The normal law's damping is the exact inverse of e(α) (contact_law.hpp), so the realised
 // restitution differs from the input only by the time integration at dt = t_c/200; 1 % is the
-// tolerance of the restitution requirement. The error is largest at small e (-0.6 % at e = 0.1):
-// the damping force, evaluated with the half-step velocity of velocity Verlet, is largest there.
+// tolerance of the restitution requirement. The error is largest at small e (-0.57 % at e = 0.1):
+// velocity Verlet evaluates the damping with the half-step velocity, a first-order error in dt.
 constexpr double kRestitutionTolerance = 0.01;
 
 TEST(ChungOoiTest3, RealisedRestitutionOfSphereOnPlaneEqualsInput) {
@@ -213,9 +221,9 @@ double rigid_tangential_restitution(double theta_deg) {
   return 1.0 - kFriction * (1.0 + kNormalRestitution) / std::tan(theta_deg * kRadPerDeg);
 }
 double rigid_rebound_angle_deg(double theta_deg) {
-  return std::atan((std::tan(theta_deg * kRadPerDeg) -
-                    3.5 * kFriction * (1.0 + kNormalRestitution)) /
-                   kNormalRestitution) *
+  return std::atan(
+             (std::tan(theta_deg * kRadPerDeg) - 3.5 * kFriction * (1.0 + kNormalRestitution)) /
+             kNormalRestitution) *
          kDegPerRad;
 }
 
@@ -307,9 +315,8 @@ TEST(ChungOoiTest4, NoSlipLimitFollowsHertzMindlinTheory) {
   constexpr double kIncidence_deg = 2.0;
   for (const Material& m : {aluminium_oxide(), aluminium_alloy_test4()}) {
     const Material plane = rigid_wall_of(m);
-    const PairLaw law =
-        make_pair_law(NormalLaw::hertz, RollingLaw::none, m, plane,
-                      PairProperties{1.0, kNeverLimiting, 0.0, 0.0}, 0.0, false);
+    const PairLaw law = make_pair_law(NormalLaw::hertz, RollingLaw::none, m, plane,
+                                      PairProperties{1.0, kNeverLimiting, 0.0, 0.0}, 0.0, false);
     auto shear_modulus = [](const Material& x) {
       return x.youngs_modulus_Pa / (2.0 * (1.0 + x.poisson_ratio));
     };

@@ -43,13 +43,27 @@ inline Material material(std::string name, double youngs_modulus_Pa, double pois
 }
 
 // Chung & Ooi (2011), Granular Matter 13:643, table of test materials (benchmarks.md, DEM).
-inline Material glass() { return material("glass", 4.8e10, 0.20, 2800.0); }
-inline Material limestone() { return material("limestone", 2.0e10, 0.25, 2500.0); }
-inline Material aluminium_alloy() { return material("Al alloy", 7.0e10, 0.30, 2699.0); }
-inline Material magnesium_alloy() { return material("Mg alloy", 4.0e10, 0.35, 1800.0); }
-inline Material aluminium_oxide() { return material("Al oxide", 3.8e11, 0.23, 4000.0); }
-inline Material cast_iron() { return material("cast iron", 1.0e11, 0.25, 7000.0); }
-inline Material aluminium_alloy_test4() { return material("Al alloy", 7.0e10, 0.33, 2700.0); }
+inline Material glass() {
+  return material("glass", 4.8e10, 0.20, 2800.0);
+}
+inline Material limestone() {
+  return material("limestone", 2.0e10, 0.25, 2500.0);
+}
+inline Material aluminium_alloy() {
+  return material("Al alloy", 7.0e10, 0.30, 2699.0);
+}
+inline Material magnesium_alloy() {
+  return material("Mg alloy", 4.0e10, 0.35, 1800.0);
+}
+inline Material aluminium_oxide() {
+  return material("Al oxide", 3.8e11, 0.23, 4000.0);
+}
+inline Material cast_iron() {
+  return material("cast iron", 1.0e11, 0.25, 7000.0);
+}
+inline Material aluminium_alloy_test4() {
+  return material("Al alloy", 7.0e10, 0.33, 2700.0);
+}
 
 // The "rigid" plane of the benchmark: the same material made this much stiffer, as in the derived
 // reference values of benchmarks.md ("plane 1000x stiffer").
@@ -84,9 +98,8 @@ struct HertzImpact {
 inline HertzImpact hertz_impact(double E_star_Pa, double R_star_m, double m_star_kg,
                                 double speed_m_s) {
   HertzImpact h{};
-  h.max_overlap_m = std::pow(15.0 * m_star_kg * speed_m_s * speed_m_s /
-                                 (16.0 * E_star_Pa * std::sqrt(R_star_m)),
-                             0.4);
+  h.max_overlap_m = std::pow(
+      15.0 * m_star_kg * speed_m_s * speed_m_s / (16.0 * E_star_Pa * std::sqrt(R_star_m)), 0.4);
   h.peak_force_N = 4.0 / 3.0 * E_star_Pa * std::sqrt(R_star_m) * std::pow(h.max_overlap_m, 1.5);
   h.contact_time_s =
       2.868 * std::pow(m_star_kg * m_star_kg / (R_star_m * E_star_Pa * E_star_Pa * speed_m_s), 0.2);
@@ -116,7 +129,7 @@ inline DemSettings settings_without_gravity(double dt_s, double half_box_m) {
 
 // What one impact produced. Times count from the state passed to initialise().
 struct ImpactRecord {
-  double peak_force_N = 0.0;   // largest |force on ball 0| seen at the end of a step
+  double peak_force_N = 0.0;      // largest |force on ball 0| seen at the end of a step
   double contact_start_s = -1.0;  // overlap crossing zero upwards, interpolated between steps
   double contact_end_s = -1.0;    // overlap crossing zero downwards, interpolated between steps
   bool separated = false;
@@ -126,7 +139,8 @@ struct ImpactRecord {
 // Steps the system until the overlap given by overlap_m(system) has risen above zero and fallen
 // below it again (then the bodies fly freely), or max_steps. The zero crossings are interpolated
 // linearly: near them the force vanishes and the relative speed is constant to first order.
-inline ImpactRecord run_impact(DemSystem& system, const std::function<double(const DemSystem&)>& overlap_m,
+inline ImpactRecord run_impact(DemSystem& system,
+                               const std::function<double(const DemSystem&)>& overlap_m,
                                long max_steps) {
   ImpactRecord rec;
   const double dt = system.dt_s();

@@ -22,10 +22,13 @@ constexpr double kStepsPerContact = 200.0;
 constexpr double kApproachSteps = 5.0;
 // The damping is the exact inverse of e(α) for either law, so only the time integration separates
 // the run from the input: velocity Verlet evaluates the damping with the half-step velocity, an
-// error that grows with the damping (about -0.6 % at e = 0.1, t_c/200). 1 % is the requirement.
+// error of first order in dt that grows with the damping (at t_c/200: -0.57 % Hertz, +0.55 %
+// linear at e = 0.1; it halves with dt). 1 % is the requirement.
 constexpr double kTolerance = 0.01;
 
-Material steel() { return material("steel", 2.0e11, 0.30, 7800.0); }
+Material steel() {
+  return material("steel", 2.0e11, 0.30, 7800.0);
+}
 
 // Relative normal velocity after / before for two equal balls meeting at relative speed v.
 double measured_restitution(const PairLaw& law, double speed_m_s) {
@@ -58,13 +61,15 @@ void check_law(NormalLaw normal, double stiffness_N_m) {
       const double measured = measured_restitution(law, speed);
       std::printf("[restitution] %-6s e_in %.1f  v %.1f m/s  e_out %.5f (%+.2e)\n",
                   to_string(normal).c_str(), e, speed, measured, measured / e - 1.0);
-      EXPECT_NEAR(measured / e, 1.0, kTolerance) << to_string(normal) << " e = " << e
-                                                 << " at " << speed << " m/s";
+      EXPECT_NEAR(measured / e, 1.0, kTolerance)
+          << to_string(normal) << " e = " << e << " at " << speed << " m/s";
     }
   }
 }
 
-TEST(DemRestitution, HertzLawRealisesInputAtAnySpeed) { check_law(NormalLaw::hertz, 0.0); }
+TEST(DemRestitution, HertzLawRealisesInputAtAnySpeed) {
+  check_law(NormalLaw::hertz, 0.0);
+}
 
 TEST(DemRestitution, LinearLawRealisesInputAtAnySpeed) {
   check_law(NormalLaw::linear, kLinearStiffness_N_m);

@@ -100,7 +100,7 @@ TEST(DemRolling, RollingBallDeceleratesAtFiveSeventhsMuRG) {
 // m v R + I ω, is conserved (the normal force and gravity pass through it), and rolling means
 // ω R = v: v (m R + I / R) = m v0 R, v = v0 / (1 + 2/5). The ball crosses the shared diagonal
 // edge of the two floor triangles while still sliding: the friction must carry across it.
-constexpr double kRollingSpeedTolerance = 1e-3;  // see below
+constexpr double kRollingSpeedTolerance = 1e-3;  // see the comment on the ringing below
 
 TEST(DemRolling, SlidingBallEndsRollingAtFiveSeventhsOfItsSpeedAcrossAnEdge) {
   const ScopedThreadCount serial(1);
@@ -123,7 +123,7 @@ TEST(DemRolling, SlidingBallEndsRollingAtFiveSeventhsOfItsSpeedAcrossAnEdge) {
   settings.domain_lower_m = Vec3::Constant(-0.6);
   settings.domain_upper_m = Vec3::Constant(0.6);
   Balls balls;
-  // Crosses the diagonal x = z at x = 0 after 0.4 ms·... (0.0004 m at ~0.1 m/s: 4 ms), mid-slide.
+  // Reaches the diagonal x = z (here x = 0) after 0.4 mm, about 4.5 ms into the 9.7 ms slide.
   balls.add(Vec3(-0.0004, kRadius_m - delta0, 0.0), kRadius_m, steel.density_kg_m3,
             Vec3(kLaunch_m_s, 0.0, 0.0));
   const PairProperties props{0.5, kFriction, 0.0, 0.0};

@@ -64,8 +64,10 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   if (!walls_.empty()) wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
   wall_loads_.assign(walls_.size(), WallLoad{});
 
-  wall_slots_.resize(n);
-  wall_slot_count_.assign(n, 0);
+  for (int buf = 0; buf < 2; ++buf) {
+    wall_slots_[buf].resize(n);
+    wall_slot_count_[buf].assign(n, 0);
+  }
   wall_force_.assign(n, Vec3::Zero());
   wall_torque_.assign(n, Vec3::Zero());
   wall_drive_torque_.assign(n, 0.0);
@@ -227,6 +229,7 @@ void DemSystem::wall_forces(std::size_t b) {
     wall_surface_torque_[b * n_surf + s] = 0.0;
     wall_surface_force_[b * n_surf + s].setZero();
   }
+  wall_slot_count_[wall_buffer_][b] = 0;
   if (walls_.empty()) return;
 
   const Mat3& rot = wall_rotation_;
@@ -241,12 +244,14 @@ void DemSystem::wall_forces(std::size_t b) {
     const auto& mesh = walls_[ref->surface];
     const auto& tri = mesh.triangles[ref->triangle];
     const Vec3& a = mesh.nodes_m[tri[0]];
+    const Vec3& face_normal = wall_face_normal_[wall_tri_offset_[ref->surface] + ref->triangle];
+    // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch it.
+    if (std::abs((x - a).dot(face_normal)) >= radius) continue;
     const spatial::ClosestPoint cp = spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]],
                                                                         mesh.nodes_m[tri[2]]);
     const Vec3 d = x - cp.point;
     const double dist2 = d.squaredNorm();
     if (dist2 >= radius * radius) continue;
-    const Vec3& face_normal = wall_face_normal_[wall_tri_offset_[ref->surface] + ref->triangle];
     // A ball whose centre lies behind a face it touches is on the wall's back side: skip.
     if (cp.feature == spatial::Feature::face && d.dot(face_normal) <= 0.0) continue;
     const double dist = std::sqrt(dist2);
@@ -306,9 +311,10 @@ void DemSystem::wall_forces(std::size_t b) {
   }
 
   // Match the surviving contacts with last step's histories by contact point.
-  const int old_count = wall_slot_count_[b];
-  std::array<WallSlot, kMaxWallContacts> old_slots;
-  std::copy_n(wall_slots_[b].begin(), old_count, old_slots.begin());
+  // Last step's contacts are in the other buffer: read them there, write this step's here.
+  const auto& old_slots = wall_slots_[wall_buffer_ ^ 1][b];
+  const int old_count = wall_slot_count_[wall_buffer_ ^ 1][b];
+  auto& new_slots = wall_slots_[wall_buffer_][b];
   std::array<bool, kMaxWallContacts> used{};
   int new_count = 0;
   const double match2 = std::pow(kHistoryMatchFraction * radius, 2);
@@ -317,7 +323,7 @@ void DemSystem::wall_forces(std::size_t b) {
   for (int i = 0; i < nc && new_count < kMaxWallContacts; ++i) {
     if (!keep[i]) continue;
     const WallCandidate& c = cand[i];
-    WallSlot slot;
+    WallSlot& slot = new_slots[new_count++];
     slot.surface = c.surface;
     slot.point_body = c.point_body;
     int best = -1;
@@ -332,6 +338,8 @@ void DemSystem::wall_forces(std::size_t b) {
     if (best >= 0) {
       used[best] = true;
       slot.history = old_slots[best].history;
+    } else {
+      slot.history = ContactHistory{};
     }
 
     const Vec3 n = rot * c.normal_body;
@@ -358,9 +366,8 @@ void DemSystem::wall_forces(std::size_t b) {
     slot.work = r.work;
     slot.point_lab = p;
     overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
-    wall_slots_[b][new_count++] = slot;
   }
-  wall_slot_count_[b] = static_cast<std::uint8_t>(new_count);
+  wall_slot_count_[wall_buffer_][b] = static_cast<std::uint8_t>(new_count);
   // Contacts that ended take their spring energy with them: book it as dissipated.
   for (int o = 0; o < old_count; ++o) {
     if (used[o]) continue;
@@ -373,6 +380,7 @@ void DemSystem::compute_forces() {
   const std::size_t n = balls_.size();
   std::fill(overlap_ratio_.begin(), overlap_ratio_.end(), 0.0);
   pair_forces();
+  wall_buffer_ ^= 1;
   parallel_for(n, [&](std::size_t b) { wall_forces(b); });
 
   // Gather per ball in a fixed order: forward pairs, reverse pairs, walls, gravity.
@@ -400,8 +408,8 @@ void DemSystem::compute_forces() {
   for (std::size_t b = 0; b < n; ++b) {
     torque += wall_drive_torque_[b];
     power += wall_power_[b];
-    wall_contacts += wall_slot_count_[b];
-    if (wall_slot_count_[b] == 0) continue;
+    wall_contacts += wall_slot_count_[wall_buffer_][b];
+    if (wall_slot_count_[wall_buffer_][b] == 0) continue;
     for (std::size_t s = 0; s < n_surf; ++s) {
       wall_loads_[s].torque_z_Nm += wall_surface_torque_[b * n_surf + s];
       wall_loads_[s].force_N += wall_surface_force_[b * n_surf + s];
@@ -485,8 +493,8 @@ void DemSystem::book_dissipation() {
       dtan += d.tangential_J;
       dr += d.rolling_J;
     }
-    for (int c = 0; c < wall_slot_count_[i]; ++c) {
-      const WallSlot& slot = wall_slots_[i][c];
+    for (int c = 0; c < wall_slot_count_[wall_buffer_][i]; ++c) {
+      const WallSlot& slot = wall_slots_[wall_buffer_][i][c];
       const Vec3 v_rel = vi + wi.cross(slot.point_lab - balls_.position_m[i]) -
                          omega_wall.cross(slot.point_lab);
       const ContactDissipation d = contact_dissipation(slot.work, v_rel, wi - omega_wall, dt);

@@ -123,8 +123,10 @@ class DemSystem {
   std::vector<std::array<double, 2>> pair_arm_;  // centre-to-contact lengths of i and j
 
   // Per-ball wall contacts and results of the last evaluation.
-  std::vector<std::array<WallSlot, kMaxWallContacts>> wall_slots_;
-  std::vector<std::uint8_t> wall_slot_count_;
+  // Double-buffered: last step's contacts in one, this step's in the other (no copies).
+  std::vector<std::array<WallSlot, kMaxWallContacts>> wall_slots_[2];
+  std::vector<std::uint8_t> wall_slot_count_[2];
+  int wall_buffer_ = 0;
   std::vector<Vec3> wall_force_, wall_torque_;
   std::vector<double> wall_drive_torque_, wall_power_, wall_elastic_;
   std::vector<double> wall_surface_torque_;  // ball-major, one entry per surface

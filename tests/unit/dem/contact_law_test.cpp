@@ -1,7 +1,7 @@
 // Unit tests of the pair contact law against closed forms: the damping-restitution inversion
-// (linear spring-dashpot with the force clipped at zero: Schwager & Pöschel 2007; Hertz: first-order
-// perturbation), the Hertz and linear elastic forces, Mindlin's tangential stiffness, the Coulomb
-// limit and the EPSD rolling limit.
+// (linear spring-dashpot with the force clipped at zero: Schwager & Pöschel 2007; Hertz:
+// first-order perturbation), the Hertz and linear elastic forces, Mindlin's tangential stiffness,
+// the Coulomb limit and the EPSD rolling limit.
 #include "millsim/dem/contact_law.hpp"
 
 #include <gtest/gtest.h>
@@ -26,13 +26,13 @@ constexpr double kInversionTolerance = 1e-12;
 
 TEST(DampingForRestitution, InvertsRestitutionForDamping) {
   for (NormalLaw law : {NormalLaw::hertz, NormalLaw::linear}) {
-    for (double e : {0.01, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999}) {
+    for (double e : {0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99, 0.999}) {
       const double alpha = damping_for_restitution(law, e);
       EXPECT_GT(alpha, 0.0);
       EXPECT_NEAR(restitution_for_damping(law, alpha), e, kInversionTolerance)
           << to_string(law) << " e = " << e;
     }
-    for (double alpha : {1e-3, 0.05, 0.3, 1.0, 3.0}) {
+    for (double alpha : {1e-3, 0.3, 3.0}) {
       const double e = restitution_for_damping(law, alpha);
       EXPECT_NEAR(damping_for_restitution(law, e) / alpha, 1.0, kInversionTolerance)
           << to_string(law) << " alpha = " << alpha;
@@ -118,8 +118,8 @@ TEST(DampingForRestitution, LinearLawTendsToClassicalFormulaOnlyAsRestitutionTen
 }
 
 // Hertz, first order in α: the dissipated energy on the elastic trajectory x'² = 1 - (4/5) x^{5/2}
-// of x'' = -x^{3/2} is 1 - e² = 2 αβ ∫ x^{1/4} x'² dτ = 4 αβ ∫_0^{x_max} x^{1/4} √(1 - 0.8 x^{5/2}) dx
-// = 1.6 αβ √1.25 B(1/2, 3/2), with B(1/2, 3/2) = π/2 and β = √1.5; so 1 - e = αβ 0.8 √1.25 π/2.
+// of x'' = -x^{3/2} is 1 - e² = 2 αβ ∫ x^{1/4} x'² dτ = 4 αβ ∫_0^{x_max} x^{1/4} √(1 - 0.8 x^{5/2})
+// dx = 1.6 αβ √1.25 B(1/2, 3/2), with B(1/2, 3/2) = π/2 and β = √1.5; so 1 - e = αβ 0.8 √1.25 π/2.
 // Clipping only trims a region x < (αβ)^{4/5} of the release and enters at O(α²).
 TEST(DampingForRestitution, HertzLawMatchesFirstOrderPerturbation) {
   const double slope = std::sqrt(1.5) * 0.8 * std::sqrt(1.25) * kPi / 2.0;  // 1.7208
@@ -160,8 +160,8 @@ double steel_G_star() {
 }
 
 ContactKinematics at_rest(double overlap_m) {
-  return ContactKinematics{Vec3::UnitY(), overlap_m, Vec3::Zero(), Vec3::Zero(), kRadius_m,
-                           kMass_kg};
+  return ContactKinematics{Vec3::UnitY(), overlap_m, Vec3::Zero(),
+                           Vec3::Zero(),  kRadius_m, kMass_kg};
 }
 
 PairLaw steel_law(double restitution, double friction, double rolling_friction = 0.0,

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <string>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "millsim/core/parallel.hpp"
@@ -21,7 +21,7 @@ using millsim::geometry::TriangleMesh;
 using namespace millsim::dem;
 
 constexpr double kBox_m = 0.06;
-constexpr int kSteps = 500;
+constexpr int kSteps = 300;
 constexpr double kOmega_rad_s = 2.0;
 
 // Two triangles over the rectangle corner + s u + t v (s, t in [0, 1]), facing along u x v.
@@ -62,14 +62,14 @@ struct RunResult {
 RunResult run(int threads) {
   millsim::set_thread_count(threads);
   EXPECT_EQ(millsim::thread_count(), threads);
-  Material soft;  // soft enough for a 2 µs step with many collisions in 1 ms
+  Material soft;  // soft enough for a 4 µs step (t_c/12 at the fastest impacts)
   soft.youngs_modulus_Pa = 5e8;
   soft.poisson_ratio = 0.3;
   soft.density_kg_m3 = 7800.0;
   const PairLaw law = make_pair_law(NormalLaw::hertz, RollingLaw::epsd, soft, soft,
                                     PairProperties{0.5, 0.4, 0.05, 0.3});
   DemSettings settings;
-  settings.dt_s = 2e-6;
+  settings.dt_s = 4e-6;
   settings.domain_lower_m = Vec3::Constant(-0.1);
   settings.domain_upper_m = Vec3::Constant(0.2);
   DemSystem system(random_packing(), law, law, box(), settings);

@@ -123,8 +123,8 @@ TEST(WallContact, VertexSharedBySixTrianglesCountsOnce) {
 TEST(WallContact, RealCornerGivesTwoContacts) {
   // Floor y = 0 and side wall x = 0 at 90°: two independent Hertz contacts.
   constexpr double overlap_side = 2e-5;
-  const DemSystem system = static_system(Vec3(kRadius_m - overlap_side, kHeight_m, 0.0),
-                                         {two_triangles(), wall_x0()});
+  const DemSystem system =
+      static_system(Vec3(kRadius_m - overlap_side, kHeight_m, 0.0), {two_triangles(), wall_x0()});
   EXPECT_EQ(system.wall_contacts(), 2u);
   const Vec3& force = system.balls().force_N[0];
   EXPECT_NEAR(force.y() / hertz_force_N(kOverlap_m), 1.0, kTolerance);
