@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "millsim/config/config.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/geometry/stl.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
 
@@ -70,6 +72,12 @@ int main(int argc, char** argv) {
   info->add_option("case", case_file, "Scenario file (TOML)")->required();
   info->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
 
+  auto* geometry = app.add_subcommand(
+      "geometry", "Write the scenario's mill surfaces as binary STL files (in metres, mill frame)");
+  geometry->add_option("case", case_file, "Scenario file (TOML)")->required();
+  geometry->add_option("--out", out_dir, "Folder for the STL files")->required();
+  geometry->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
+
   auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
 
   try {
@@ -92,6 +100,15 @@ int main(int argc, char** argv) {
     millsim::sim::Simulation sim(std::move(scenario));
     if (*info) {
       print_info(sim);
+      return millsim::kExitOk;
+    }
+    if (*geometry) {
+      std::filesystem::create_directories(out_dir);
+      for (const auto& mesh : sim.dem().walls_body_frame()) {
+        const auto path = std::filesystem::path(out_dir) / fmt::format("{}.stl", mesh.name);
+        millsim::geometry::write_stl_binary(mesh, path);
+        fmt::print("{} ({} triangles)\n", path.string(), mesh.triangles.size());
+      }
       return millsim::kExitOk;
     }
 

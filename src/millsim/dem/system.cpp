@@ -89,7 +89,7 @@ void DemSystem::set_wall_motion(double angle_rad, double omega_rad_s) {
 
 void DemSystem::initialise() {
   rebuild_neighbours();
-  compute_forces();
+  compute_forces(/*final_kick=*/false);
   // The ledgers count from the initial state: what this first evaluation booked is not a step.
   std::fill(dissipated_normal_.begin(), dissipated_normal_.end(), 0.0);
   std::fill(dissipated_tangential_.begin(), dissipated_tangential_.end(), 0.0);
@@ -166,9 +166,9 @@ void DemSystem::rebuild_neighbours() {
   ++rebuilds_;
 }
 
-void DemSystem::pair_forces() {
+void DemSystem::pair_forces(std::size_t i) {
   const double dt = settings_.dt_s;
-  parallel_for(balls_.size(), [&](std::size_t i) {
+  {
     const Vec3& xi = balls_.position_m[i];
     const double ri = balls_.radius_m[i];
     for (Index k = start_[i]; k < start_[i + 1]; ++k) {
@@ -215,7 +215,7 @@ void DemSystem::pair_forces() {
       pair_arm_[k] = {ai, aj};
       overlap_ratio_[i] = std::max(overlap_ratio_[i], overlap / std::min(ri, rj));
     }
-  });
+  }
 }
 
 void DemSystem::wall_forces(std::size_t b) {
@@ -376,15 +376,18 @@ void DemSystem::wall_forces(std::size_t b) {
   }
 }
 
-void DemSystem::compute_forces() {
+void DemSystem::compute_forces(bool final_kick) {
   const std::size_t n = balls_.size();
-  std::fill(overlap_ratio_.begin(), overlap_ratio_.end(), 0.0);
-  pair_forces();
   wall_buffer_ ^= 1;
-  parallel_for(n, [&](std::size_t b) { wall_forces(b); });
+  parallel_for(n, [&](std::size_t b) {
+    overlap_ratio_[b] = 0.0;
+    pair_forces(b);
+    wall_forces(b);
+  });
 
   // Gather per ball in a fixed order: forward pairs, reverse pairs, walls, gravity.
   const Vec3 g = settings_.gravity_m_s2;
+  const double half_dt = 0.5 * settings_.dt_s;
   parallel_for(n, [&](std::size_t b) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (Index k = start_[b]; k < start_[b + 1]; ++k) {
@@ -398,6 +401,10 @@ void DemSystem::compute_forces() {
     }
     balls_.force_N[b] = f + wall_force_[b] + balls_.mass_kg[b] * g;
     balls_.torque_Nm[b] = t + wall_torque_[b];
+    if (final_kick) {  // second half kick of velocity Verlet, fused into the same loop
+      balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
+      balls_.omega_rad_s[b] += half_dt / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
+    }
   });
 
   // Serial reductions over balls, in ball order: deterministic for any thread count.
@@ -464,12 +471,7 @@ void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
   }
   const double half_skin = 0.5 * settings_.skin_m;
   if (!(max_disp2 < half_skin * half_skin)) rebuild_neighbours();
-  compute_forces();
-
-  parallel_for(n, [&](std::size_t b) {
-    balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
-    balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
-  });
+  compute_forces(/*final_kick=*/true);
   book_dissipation();
 }
 

@@ -86,8 +86,8 @@ class DemSystem {
   };
 
   void rebuild_neighbours();
-  void compute_forces();
-  void pair_forces();
+  void compute_forces(bool final_kick);
+  void pair_forces(std::size_t ball);
   void wall_forces(std::size_t ball);
   void check_state() const;
   void book_dissipation();
