@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <cstdio>
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
 #include "millsim/geometry/stl.hpp"
+#include "millsim/sim/postprocess.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
 
@@ -78,6 +80,14 @@ int main(int argc, char** argv) {
   geometry->add_option("--out", out_dir, "Folder for the STL files")->required();
   geometry->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
 
+  std::string run_dir;
+  bool no_plots = false;
+  auto* post = app.add_subcommand(
+      "post", "Recompute the torque analysis and the plots of a finished run (from torque_full.csv)");
+  post->add_option("dir", run_dir, "Run folder")->required();
+  post->add_option("--set", sets, "Override an analysis key, e.g. --set analysis.settling_time_s=2");
+  post->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py");
+
   auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
 
   try {
@@ -89,6 +99,22 @@ int main(int argc, char** argv) {
   try {
     if (*keys) {
       std::cout << millsim::config::scenario_schema().markdown();
+      return millsim::kExitOk;
+    }
+    if (*post) {
+      const auto summary = millsim::sim::postprocess_run(run_dir, sets);
+      fmt::print("torque_mean_Nm = {}\npower_net_W = {}\nrevolutions_averaged = {}\n",
+                 summary.value("torque_mean_Nm", 0.0), summary.value("power_net_W", 0.0),
+                 summary.value("revolutions_averaged", 0));
+      if (!no_plots) {
+        const std::string script = std::string(MILLSIM_TOOLS_DIR) + "/plot_run.py";
+        if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
+          std::cerr << "millsim: plots skipped (" << script << " or /usr/bin/python3 not found)\n";
+        } else if (std::system(("/usr/bin/python3 '" + script + "' '" + run_dir + "'").c_str()) != 0) {
+          std::cerr << "millsim: plotting failed (see the message above); the analysis files are written\n";
+          return millsim::kExitRuntimeError;
+        }
+      }
       return millsim::kExitOk;
     }
     if (end_time > 0.0) sets.push_back(fmt::format("run.end_time_s={:.17g}", end_time));

@@ -39,4 +39,16 @@ pvd = open(os.path.join(run, "series.pvd")).read()
 files = re.findall(r'file="([^"]+)"', pvd)
 assert files and all(os.path.exists(os.path.join(run, f)) for f in files)
 PY
-echo "short run: all outputs present and well formed"
+# `millsim post` replays torque_full.csv through the same meter: the same mean torque, and plots.
+before=$(/usr/bin/python3 -c "import json;print(json.load(open('$tmp/run/summary.json'))['torque_mean_Nm'])")
+"$bin" post "$tmp/run" > "$tmp/post" 2>&1 || fail "post: $(cat "$tmp/post")"
+/usr/bin/python3 - "$tmp/run" "$before" <<'PY' || fail "post changed the result"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+before = float(sys.argv[2])
+assert abs(s["torque_mean_Nm"] - before) <= 1e-9 * abs(before), (s["torque_mean_Nm"], before)
+PY
+for f in torque_time.png torque_angle.png energy.png; do [[ -s "$tmp/run/$f" ]] || fail "post did not plot $f"; done
+"$bin" post "$tmp/run" --no-plots --set analysis.settling_time_s=0.25 > /dev/null || fail "post with a new settling time"
+"$bin" post "$tmp/run" --set drive.speed_rpm=3 > /dev/null 2>&1; [[ $? -eq 2 ]] || fail "post accepted a non-analysis key"
+echo "short run: all outputs present and well formed; post reproduces the analysis"

@@ -5,6 +5,8 @@
 #include <fmt/ranges.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <fstream>
 #include <cstring>
 #include <utility>
 
@@ -93,6 +95,57 @@ void CsvWriter::flush() {
   if (std::fflush(file_.get()) != 0) {
     throw Error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
+}
+
+}  // namespace millsim::io
+
+namespace millsim::io {
+
+std::size_t CsvTable::column(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return i;
+  throw Error("CSV table has no column '" + name + "'");
+}
+
+CsvTable read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read " + path.string());
+  CsvTable table;
+  std::string line;
+  std::size_t line_no = 0;
+  auto split = [](const std::string& text) {
+    std::vector<std::string> fields;
+    std::size_t start = 0;
+    for (std::size_t comma = text.find(','); ; comma = text.find(',', start)) {
+      fields.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    return fields;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (table.columns.empty()) {
+      table.columns = split(line);
+      continue;
+    }
+    const auto fields = split(line);
+    if (fields.size() != table.columns.size())
+      throw Error(fmt::format("{}:{}: {} fields, expected {}", path.string(), line_no,
+                              fields.size(), table.columns.size()));
+    std::vector<double> row(fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      char* end = nullptr;
+      row[i] = std::strtod(fields[i].c_str(), &end);
+      if (fields[i].empty() || end != fields[i].c_str() + fields[i].size())
+        throw Error(fmt::format("{}:{}: '{}' is not a number", path.string(), line_no, fields[i]));
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (table.columns.empty()) throw Error(path.string() + " is empty");
+  return table;
 }
 
 }  // namespace millsim::io

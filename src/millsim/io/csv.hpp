@@ -52,3 +52,16 @@ class CsvWriter {
 };
 
 }  // namespace millsim::io
+
+namespace millsim::io {
+
+// A numeric CSV table read back (header names, rows of numbers). Throws millsim::Error naming the
+// file and line for a missing file, a row of the wrong width or a field that is not a number.
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::size_t column(const std::string& name) const;  // index, or throws naming the column
+};
+CsvTable read_csv(const std::filesystem::path& path);
+
+}  // namespace millsim::io

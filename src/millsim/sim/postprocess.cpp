@@ -1,0 +1,75 @@
+#include "millsim/sim/postprocess.hpp"
+
+#include <cmath>
+
+#include "millsim/analysis/torque_meter.hpp"
+#include "millsim/config/config.hpp"
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/io/csv.hpp"
+#include "millsim/io/json_file.hpp"
+#include "millsim/io/torque_csv.hpp"
+
+namespace millsim::sim {
+
+nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
+                               const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  for (const auto& o : overrides)
+    if (o.rfind("analysis.", 0) != 0)
+      throw InputError("--set", o, "an analysis.* key: post only recomputes the analysis");
+  const fs::path scenario = run_dir / "scenario.toml";
+  const fs::path full = run_dir / "torque_full.csv";
+  if (!fs::exists(scenario))
+    throw InputError("run folder", run_dir.string(), "a millsim run folder (scenario.toml missing)");
+  if (!fs::exists(full))
+    throw InputError("run folder", run_dir.string(),
+                     "a run with torque_full.csv (run it with output.torque_full_rate = true)");
+  const config::Config cfg = config::load_config(scenario, overrides);
+
+  analysis::TorqueMeterSettings settings;
+  settings.sample_rate_hz = cfg.real("analysis.sample_rate_hz");
+  settings.angle_bins = static_cast<int>(cfg.integer("analysis.angle_bins"));
+  settings.settling_time_s = cfg.real("analysis.settling_time_s");
+  settings.mode = cfg.string("analysis.sampling") == "instantaneous"
+                      ? analysis::SamplingMode::instantaneous
+                      : analysis::SamplingMode::interval_mean;
+
+  // Replay the full-rate torque; the wrapped angle is unwrapped step by step (a step turns the
+  // mill by far less than half a turn).
+  const io::CsvTable table = io::read_csv(full);
+  const std::size_t ct = table.column("time_s"), ca = table.column("angle_deg"),
+                    cq = table.column("torque_Nm");
+  analysis::TorqueMeter meter(settings);
+  meter.start(0.0, 0.0);
+  double t_prev = 0.0, wrapped_prev = 0.0, angle_deg = 0.0;
+  for (const auto& row : table.rows) {
+    double d = row[ca] - wrapped_prev;
+    d -= 360.0 * std::round(d / 360.0);
+    angle_deg += d;
+    wrapped_prev = row[ca];
+    meter.add(row[ct], row[ct] - t_prev, angle_deg * kRadPerDeg, row[cq]);
+    t_prev = row[ct];
+  }
+  const analysis::TorqueResult r = meter.result();
+  io::write_torque_samples(run_dir / "torque.csv", meter.samples());
+  io::write_torque_by_angle(run_dir / "torque_by_angle.csv", r);
+
+  nlohmann::json summary =
+      fs::exists(run_dir / "summary.json") ? io::read_json(run_dir / "summary.json") : nlohmann::json::object();
+  summary["torque_mean_Nm"] = r.mean_torque_Nm;
+  summary["torque_std_Nm"] = r.torque_std_Nm;
+  summary["power_net_W"] = r.power_W;
+  summary["torque_valid"] = r.valid;
+  summary["revolutions_averaged"] = r.revolutions;
+  summary["averaging_window_s"] = {r.window_start_s, r.window_end_s};
+  summary["torque_samples"] = r.sample_count;
+  summary["postprocessed"] = {{"sample_rate_hz", settings.sample_rate_hz},
+                              {"angle_bins", settings.angle_bins},
+                              {"settling_time_s", settings.settling_time_s},
+                              {"sampling", cfg.string("analysis.sampling")}};
+  io::write_json_atomic(run_dir / "summary.json", summary);
+  return summary;
+}
+
+}  // namespace millsim::sim
