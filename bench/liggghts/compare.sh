@@ -10,13 +10,18 @@
 #   2. millsim at 1 thread and LIGGGHTS serial (1 MPI rank), back to back, each RUN_TIME seconds
 #      from the exported state.
 #   3. With PARALLEL=1: millsim at 2 threads and LIGGGHTS on 2 MPI ranks, PARALLEL_RUN_TIME each.
-#   4. report.py: the same torque averaging for both codes, ratios.
+#   4. With REPEATS=N: N more short pairs (REPEAT_RUN_TIME) at 1 and, with PARALLEL=1, 2 cores,
+#      alternating the codes, for throughput ratios less at the mercy of other load on the machine.
+#   5. report.py: the same torque averaging for both codes, ratios.
 #
 # Environment (defaults in brackets):
 #   CASE [cases/sala/dry.toml]   SETS ["": extra "--set key=value" arguments for the scenario]
 #   EXPORT_TIME [scenario's analysis.settling_time_s, 1.5 s]   RUN_TIME [2.1 s: 2 revolutions]
 #   SKIP_TIME [0.02 s, excluded after the export]   SAMPLE_STEPS [100]
 #   SETTLE_THREADS [1]   PARALLEL [1]   PARALLEL_RUN_TIME [0.3 s]
+#   REPEATS [0]   REPEAT_RUN_TIME [0.3 s]
+#   REUSE_EXPORT [0]: 1 keeps an existing export in OUT_DIR (same CASE and SETS!)
+#   MAIN [1]: 0 skips steps 2 and 3 (with REUSE_EXPORT=1: only the repeats and the report)
 #   BUILD_DIR [build/release]   LIGGGHTS [liggghts]   MPIRUN [mpirun]
 #   LIGGGHTS_ARGS [""]: extra -var settings for the deck, e.g. "-var rolling cdt"
 #   OMP_WAIT_POLICY: passed through; on a loaded machine PASSIVE avoids threads spinning at
@@ -35,6 +40,10 @@ SAMPLE_STEPS=${SAMPLE_STEPS:-100}
 SETTLE_THREADS=${SETTLE_THREADS:-1}
 PARALLEL=${PARALLEL:-1}
 PARALLEL_RUN_TIME=${PARALLEL_RUN_TIME:-0.3}
+REPEATS=${REPEATS:-0}
+REPEAT_RUN_TIME=${REPEAT_RUN_TIME:-0.3}
+REUSE_EXPORT=${REUSE_EXPORT:-0}
+MAIN=${MAIN:-1}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build/release}
 LIGGGHTS=${LIGGGHTS:-liggghts}
 MPIRUN=${MPIRUN:-mpirun}
@@ -54,50 +63,75 @@ fi
 
 mkdir -p "$OUT"
 LOAD="$OUT/load.txt"
-: >"$LOAD"
+[[ "$MAIN" == "1" ]] && : >"$LOAD"
 note_load() { echo "$1 $(cut -d' ' -f1-3 /proc/loadavg)" >>"$LOAD"; }
 
 set_args=()
 for s in $SETS; do set_args+=(--set "$s"); done
 
-echo "== export: settle $(basename "$CASE") (SETTLE_THREADS=$SETTLE_THREADS)"
-"$EXPORTER" export "$CASE" --out "$OUT" "${set_args[@]}" \
-  ${EXPORT_TIME:+--export-time "$EXPORT_TIME"} --run-time "$RUN_TIME" \
-  --sample-steps "$SAMPLE_STEPS" --threads "$SETTLE_THREADS"
+if [[ "$REUSE_EXPORT" == "1" && -f "$OUT/export.json" ]]; then
+  echo "== export: reusing $OUT/export.json"
+else
+  echo "== export: settle $(basename "$CASE") (SETTLE_THREADS=$SETTLE_THREADS)"
+  "$EXPORTER" export "$CASE" --out "$OUT" "${set_args[@]}" \
+    ${EXPORT_TIME:+--export-time "$EXPORT_TIME"} --run-time "$RUN_TIME" \
+    --sample-steps "$SAMPLE_STEPS" --threads "$SETTLE_THREADS"
+fi
 steps_for() { "$PY" -c "import json,sys; i=json.load(open('$OUT/export.json')); print(round($1/i['dt_s']))"; }
 
-run_millsim() {  # threads steps
-  note_load "millsim_t$1 start"
-  "$EXPORTER" run "$OUT" --threads "$1" --steps "$2"
-  note_load "millsim_t$1 end"
+run_millsim() {  # threads steps [folder]
+  local dir=${3:-$OUT}
+  note_load "${dir#"$OUT"}/millsim_t$1 start"
+  "$EXPORTER" run "$OUT" --threads "$1" --steps "$2" --out "$dir"
+  note_load "${dir#"$OUT"}/millsim_t$1 end"
 }
-run_liggghts() {  # ranks steps
-  local dir="$OUT/liggghts_np$1"
+run_liggghts() {  # ranks steps [folder]
+  local dir=${3:-$OUT}/liggghts_np$1
   mkdir -p "$dir"
   local launch=("$LIGGGHTS")
   if (($1 > 1)); then
     launch=(env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "$MPIRUN" --oversubscribe -np "$1" "$LIGGGHTS")
   fi
-  note_load "liggghts_np$1 start"
+  note_load "${dir#"$OUT"} start"
   # shellcheck disable=SC2086  # LIGGGHTS_ARGS is a list of words
   /usr/bin/time -f "%e %U %S" -o "$dir/time.txt" "${launch[@]}" -in "$HERE/mill.in" \
     -var dir "$OUT" -var out "$dir" -var steps "$2" $LIGGGHTS_ARGS \
     -log "$dir/log.liggghts" >"$dir/screen.txt" 2>&1 ||
     die "LIGGGHTS failed, see $dir/screen.txt"
-  note_load "liggghts_np$1 end"
+  note_load "${dir#"$OUT"} end"
   grep "Loop time" "$dir/log.liggghts"
 }
 
-steps=$(steps_for "$RUN_TIME")
-echo "== 1 core: millsim 1 thread, then LIGGGHTS serial, $steps steps each ($RUN_TIME s)"
-run_millsim 1 "$steps"
-run_liggghts 1 "$steps"
+if [[ "$MAIN" == "1" ]]; then
+  steps=$(steps_for "$RUN_TIME")
+  echo "== 1 core: millsim 1 thread, then LIGGGHTS serial, $steps steps each ($RUN_TIME s)"
+  run_millsim 1 "$steps"
+  run_liggghts 1 "$steps"
 
-if [[ "$PARALLEL" == "1" ]]; then
-  psteps=$(steps_for "$PARALLEL_RUN_TIME")
-  echo "== 2 cores: millsim 2 threads, then LIGGGHTS on 2 MPI ranks, $psteps steps each"
-  run_millsim 2 "$psteps"
-  run_liggghts 2 "$psteps"
+  if [[ "$PARALLEL" == "1" ]]; then
+    psteps=$(steps_for "$PARALLEL_RUN_TIME")
+    echo "== 2 cores: millsim 2 threads, then LIGGGHTS on 2 MPI ranks, $psteps steps each"
+    run_millsim 2 "$psteps"
+    run_liggghts 2 "$psteps"
+  fi
+fi
+
+if ((REPEATS > 0)); then
+  rsteps=$(steps_for "$REPEAT_RUN_TIME")
+  cores=(1)
+  [[ "$PARALLEL" == "1" ]] && cores=(1 2)
+  for ((r = 1; r <= REPEATS; r++)); do
+    for c in "${cores[@]}"; do
+      echo "== repeat $r, $c core(s): $rsteps steps each, order $( ((r % 2)) && echo "millsim first" || echo "LIGGGHTS first")"
+      if ((r % 2)); then
+        run_millsim "$c" "$rsteps" "$OUT/repeat_$r"
+        run_liggghts "$c" "$rsteps" "$OUT/repeat_$r"
+      else
+        run_liggghts "$c" "$rsteps" "$OUT/repeat_$r"
+        run_millsim "$c" "$rsteps" "$OUT/repeat_$r"
+      fi
+    done
+  done
 fi
 
 echo "== report"

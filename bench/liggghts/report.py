@@ -144,7 +144,38 @@ def main():
         print(f"  {key:13s} {cores} {unit:11s} {r['steps']:8d} steps in {r['wall_time_s']:8.1f} s"
               f"{cpu_txt}: {r['ball_steps_per_s']:.4g} ball-steps/s")
     for k, v in result["throughput_ratio"].items():
-        print(f"  ratio {k}: {v:.2f}")
+        m, l = (timing[x] for x in k.split("/"))
+        cpu = ""
+        if "cpu_time_s" in m and "process_cpu_s" in l:
+            cpu = f" (CPU time per step: {(l['process_cpu_s'] / l['steps']) / (m['cpu_time_s'] / m['steps']):.2f})"
+        print(f"  ratio {k}: {v:.2f}{cpu}")
+    # Short repeats (compare.sh REPEATS=N): throughput only, codes alternated.
+    repeats = {}
+    for folder in sorted(glob.glob(os.path.join(d, "repeat_*"))):
+        for f in sorted(glob.glob(os.path.join(folder, "millsim_run_t*.json"))):
+            m = json.load(open(f))
+            lf = os.path.join(folder, f"liggghts_np{m['threads']}")
+            if not os.path.exists(os.path.join(lf, "log.liggghts")):
+                continue
+            lg = liggghts_timing(lf, balls)
+            row = {"repeat": os.path.basename(folder), "millsim": m["ball_steps_per_s"],
+                   "liggghts": lg["ball_steps_per_s"], "wall_ratio": m["ball_steps_per_s"] / lg["ball_steps_per_s"]}
+            if "process_cpu_s" in lg:
+                # CPU seconds per step: less sensitive to other load than wall time (not to cache
+                # sharing); LIGGGHTS' includes its set-up of about a second.
+                row["cpu_ratio"] = (lg["process_cpu_s"] / lg["steps"]) / (m["cpu_time_s"] / m["steps"])
+            repeats.setdefault(m["threads"], []).append(row)
+    result["repeats"] = repeats
+    if repeats:
+        print("Short repeats (codes alternated), millsim / LIGGGHTS throughput:")
+        for cores, rows in sorted(repeats.items()):
+            w = [r["wall_ratio"] for r in rows]
+            c = [r["cpu_ratio"] for r in rows if "cpu_ratio" in r]
+            print(f"  {cores} core(s): wall-time ratio " + ", ".join(f"{v:.2f}" for v in w)
+                  + f" (median {np.median(w):.2f})"
+                  + (f"; CPU-time ratio median {np.median(c):.2f}" if c else ""))
+            for r in rows:
+                print(f"    {r['repeat']}: millsim {r['millsim']:.4g}, LIGGGHTS {r['liggghts']:.4g} ball-steps/s")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(result, f, indent=2)

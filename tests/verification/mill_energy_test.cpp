@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 
 #include "millsim/config/config.hpp"
 #include "millsim/sim/scenario.hpp"
@@ -12,7 +13,7 @@
 
 namespace {
 
-nlohmann::json run_slice(const std::vector<std::string>& extra) {
+nlohmann::json run_slice(const std::string& name, const std::vector<std::string>& extra) {
   // A 60 mm slice of the SALA mill (D = 0.3 m, lifters, end walls): the full physics, fewer balls.
   std::vector<std::string> sets = {"mill.length_m=0.06",        "run.end_time_s=0.9",
                                    "drive.start_time_s=0.25",   "drive.ramp_time_s=0.1",
@@ -23,7 +24,9 @@ nlohmann::json run_slice(const std::vector<std::string>& extra) {
       std::filesystem::path(MILLSIM_SOURCE_DIR) / "cases/sala/dry.toml", sets);
   millsim::sim::Simulation sim(millsim::sim::build_scenario(cfg));
   millsim::sim::RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "millsim_energy_test";
+  // One folder per test and process: CTest runs the tests of this file in parallel.
+  options.out_dir = std::filesystem::temp_directory_path() /
+                    ("millsim_energy_" + name + "_" + std::to_string(::getpid()));
   options.progress = false;
   std::filesystem::remove_all(options.out_dir);
   auto summary = sim.run(options);
@@ -34,7 +37,7 @@ nlohmann::json run_slice(const std::vector<std::string>& extra) {
 }  // namespace
 
 TEST(MillEnergy, BalanceClosesWithinOnePercentOfDriveWork) {
-  const auto s = run_slice({});
+  const auto s = run_slice("hertz", {});
   const auto& e = s["energy_J"];
   ASSERT_GT(e["drive_work"].get<double>(), 1.0) << "the drive did no work: nothing was tested";
   // Every mechanism is active in this run.
@@ -45,7 +48,7 @@ TEST(MillEnergy, BalanceClosesWithinOnePercentOfDriveWork) {
 }
 
 TEST(MillEnergy, BalanceClosesWithLinearSprings) {
-  const auto s = run_slice({"contact.normal_law=\"linear\"", "contact.rolling_law=\"none\""});
+  const auto s = run_slice("linear", {"contact.normal_law=\"linear\"", "contact.rolling_law=\"none\""});
   ASSERT_GT(s["energy_J"]["drive_work"].get<double>(), 1.0);
   EXPECT_LT(s["energy_balance_error"].get<double>(), 0.01) << s["energy_J"].dump();
 }

@@ -53,12 +53,6 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   for (const auto& w : walls_) {
     meshes.push_back(&w);
     wall_names_.push_back(w.name);
-    wall_tri_offset_.push_back(wall_face_normal_.size());
-    for (const auto& t : w.triangles) {
-      const Vec3 nrm = (w.nodes_m[t[1]] - w.nodes_m[t[0]]).cross(w.nodes_m[t[2]] - w.nodes_m[t[0]]);
-      const double len = nrm.norm();
-      wall_face_normal_.push_back(len > 0.0 ? Vec3(nrm / len) : Vec3(Vec3::Zero()));
-    }
   }
   // Wall cells of one radius: a ball looks at the triangles within reach of its own cell only.
   if (!walls_.empty()) wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
@@ -236,17 +230,20 @@ void DemSystem::wall_forces(std::size_t b) {
   const Vec3 x_lab = balls_.position_m[b];
   const Vec3 x = rot.transpose() * x_lab;  // ball centre in the wall's body frame
   const double radius = balls_.radius_m[b];
-  const auto [first, last] = wall_grid_.candidates(x);
+  const auto [first, last] = wall_grid_.candidate_range(x);
 
   std::array<WallCandidate, kMaxCandidates> cand;
   int nc = 0;
-  for (const spatial::TriangleRef* ref = first; ref != last; ++ref) {
+  for (std::size_t k = first; k != last; ++k) {
+    // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch it.
+    const Eigen::Vector4d& plane = wall_grid_.plane(k);
+    if (std::abs(plane.x() * x.x() + plane.y() * x.y() + plane.z() * x.z() - plane.w()) >= radius)
+      continue;
+    const spatial::TriangleRef* ref = &wall_grid_.ref(k);
     const auto& mesh = walls_[ref->surface];
     const auto& tri = mesh.triangles[ref->triangle];
     const Vec3& a = mesh.nodes_m[tri[0]];
-    const Vec3& face_normal = wall_face_normal_[wall_tri_offset_[ref->surface] + ref->triangle];
-    // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch it.
-    if (std::abs((x - a).dot(face_normal)) >= radius) continue;
+    const Vec3 face_normal = plane.head<3>();
     const spatial::ClosestPoint cp = spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]],
                                                                         mesh.nodes_m[tri[2]]);
     const Vec3 d = x - cp.point;

@@ -97,8 +97,6 @@ class DemSystem {
   PairLaw ball_wall_;
   std::vector<geometry::TriangleMesh> walls_;
   std::vector<std::string> wall_names_;
-  std::vector<Vec3> wall_face_normal_;    // per surface, concatenated per triangle
-  std::vector<std::size_t> wall_tri_offset_;
   DemSettings settings_;
   double max_radius_m_ = 0.0;
   double wall_angle_rad_ = 0.0;

@@ -72,6 +72,21 @@ TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& mes
     }
   }
   start_ = std::move(count);
+  planes_.resize(refs_.size());
+  for (std::size_t k = 0; k < refs_.size(); ++k) {
+    const auto& m = *meshes[refs_[k].surface];
+    const auto& tri = m.triangles[refs_[k].triangle];
+    Vec3 n = (m.nodes_m[tri[1]] - m.nodes_m[tri[0]]).cross(m.nodes_m[tri[2]] - m.nodes_m[tri[0]]);
+    const double len = n.norm();
+    n = len > 0.0 ? Vec3(n / len) : Vec3(Vec3::Zero());
+    planes_[k] = Eigen::Vector4d(n.x(), n.y(), n.z(), n.dot(m.nodes_m[tri[0]]));
+  }
+}
+
+std::pair<std::size_t, std::size_t> TriangleGrid::candidate_range(const Vec3& p) const {
+  const auto [first, last] = candidates(p);
+  if (first == nullptr) return {0, 0};
+  return {static_cast<std::size_t>(first - refs_.data()), static_cast<std::size_t>(last - refs_.data())};
 }
 
 std::pair<const TriangleRef*, const TriangleRef*> TriangleGrid::candidates(const Vec3& p) const {

@@ -23,6 +23,12 @@ class TriangleGrid {
 
   // Triangles that may lie within `reach` of point p (empty outside the grid).
   std::pair<const TriangleRef*, const TriangleRef*> candidates(const Vec3& p) const;
+  // The same as a range [first, last) of entries, whose planes are stored alongside in the same
+  // order, so that a plane-distance rejection scans contiguous memory.
+  std::pair<std::size_t, std::size_t> candidate_range(const Vec3& p) const;
+  const TriangleRef& ref(std::size_t k) const { return refs_[k]; }
+  // Unit normal (x, y, z) and offset w of the entry's triangle plane: distance = n·p − w.
+  const Eigen::Vector4d& plane(std::size_t k) const { return planes_[k]; }
   std::size_t cell_count() const { return start_.empty() ? 0 : start_.size() - 1; }
 
  private:
@@ -31,6 +37,7 @@ class TriangleGrid {
   std::array<int, 3> dims_{};
   std::vector<Index> start_;
   std::vector<TriangleRef> refs_;
+  std::vector<Eigen::Vector4d> planes_;
 };
 
 }  // namespace millsim::spatial
