@@ -1,11 +1,11 @@
 // The millsim command line: run a scenario, describe what it builds, print the input reference.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <cstdio>
-#include <fmt/format.h>
 #include <iostream>
 
 #include "millsim/config/config.hpp"
@@ -20,25 +20,29 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 void print_info(const millsim::sim::Simulation& sim) {
   const auto& i = sim.info();
   const auto& s = sim.scenario();
   fmt::print("scenario            {}\n", s.source.string());
   fmt::print("mill                D = {:.4g} m, L = {:.4g} m, {} lifters, {} wall triangles\n",
-             s.drum.inner_diameter_m, s.drum.length_m, s.liner_stl.empty() ? s.drum.lifters.count : 0,
-             i.wall_triangles);
-  fmt::print("charge              {} balls, {:.4g} kg, d = {:.4g}..{:.4g} m (mean {:.4g} m)\n", i.balls,
-             i.ball_mass_kg, i.diameter_min_m, i.diameter_max_m, i.diameter_mean_m);
+             s.drum.inner_diameter_m, s.drum.length_m,
+             s.liner_stl.empty() ? s.drum.lifters.count : 0, i.wall_triangles);
+  fmt::print("charge              {} balls, {:.4g} kg, d = {:.4g}..{:.4g} m (mean {:.4g} m)\n",
+             i.balls, i.ball_mass_kg, i.diameter_min_m, i.diameter_max_m, i.diameter_mean_m);
   fmt::print("filling             J = {:.4f} (bed porosity {:.2f})\n", i.filling_fraction,
              s.charge.bed_porosity);
-  fmt::print("critical speed      {:.2f} rpm ({})\n", i.critical_speed_rpm, s.drive.critical_speed_basis);
+  fmt::print("critical speed      {:.2f} rpm ({})\n", i.critical_speed_rpm,
+             s.drive.critical_speed_basis);
   fmt::print("speed               {:.2f} rpm = {:.1f} % of critical\n", i.speed_rpm,
              100.0 * i.speed_rpm / i.critical_speed_rpm);
-  fmt::print("contact time        {:.3g} s at {:.3g} m/s (stiffest pair, Hertz)\n", i.contact_time_s,
-             i.reference_speed_m_s);
-  fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s, i.contact_time_s / i.dt_s);
+  fmt::print("contact time        {:.3g} s at {:.3g} m/s (stiffest pair, Hertz)\n",
+             i.contact_time_s, i.reference_speed_m_s);
+  fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s,
+             i.contact_time_s / i.dt_s);
   fmt::print("steps               {} to t = {:.3g} s\n", i.steps, s.end_time_s);
   fmt::print("estimated cost      {:.3g} ball-steps, about {:.0f} s on {} thread(s)\n",
              static_cast<double>(i.steps) * static_cast<double>(i.balls), i.estimated_wall_time_s,
@@ -48,8 +52,9 @@ void print_info(const millsim::sim::Simulation& sim) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"millsim: simulator of tumbling (ball) mills: DEM charge, rotating mill, torque "
-               "processed like the laboratory experiment"};
+  CLI::App app{
+      "millsim: simulator of tumbling (ball) mills: DEM charge, rotating mill, torque "
+      "processed like the laboratory experiment"};
   app.set_version_flag("--version", std::string("millsim ") + MILLSIM_VERSION);
   app.require_subcommand(1);
 
@@ -83,9 +88,11 @@ int main(int argc, char** argv) {
   std::string run_dir;
   bool no_plots = false;
   auto* post = app.add_subcommand(
-      "post", "Recompute the torque analysis and the plots of a finished run (from torque_full.csv)");
+      "post",
+      "Recompute the torque analysis and the plots of a finished run (from torque_full.csv)");
   post->add_option("dir", run_dir, "Run folder")->required();
-  post->add_option("--set", sets, "Override an analysis key, e.g. --set analysis.settling_time_s=2");
+  post->add_option("--set", sets,
+                   "Override an analysis key, e.g. --set analysis.settling_time_s=2");
   post->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py");
 
   auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
@@ -110,8 +117,10 @@ int main(int argc, char** argv) {
         const std::string script = std::string(MILLSIM_TOOLS_DIR) + "/plot_run.py";
         if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
           std::cerr << "millsim: plots skipped (" << script << " or /usr/bin/python3 not found)\n";
-        } else if (std::system(("/usr/bin/python3 '" + script + "' '" + run_dir + "'").c_str()) != 0) {
-          std::cerr << "millsim: plotting failed (see the message above); the analysis files are written\n";
+        } else if (std::system(("/usr/bin/python3 '" + script + "' '" + run_dir + "'").c_str()) !=
+                   0) {
+          std::cerr << "millsim: plotting failed (see the message above); the analysis files are "
+                       "written\n";
           return millsim::kExitRuntimeError;
         }
       }

@@ -4,8 +4,8 @@
 // residual is the integration error of the scheme and must be below 1 % of the drive work.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <unistd.h>
+#include <filesystem>
 
 #include "millsim/config/config.hpp"
 #include "millsim/sim/scenario.hpp"
@@ -15,10 +15,14 @@ namespace {
 
 nlohmann::json run_slice(const std::string& name, const std::vector<std::string>& extra) {
   // A 60 mm slice of the SALA mill (D = 0.3 m, lifters, end walls): the full physics, fewer balls.
-  std::vector<std::string> sets = {"mill.length_m=0.06",        "run.end_time_s=0.9",
-                                   "drive.start_time_s=0.25",   "drive.ramp_time_s=0.1",
-                                   "analysis.settling_time_s=0.4", "output.vtk_interval_s=0",
-                                   "output.torque_full_rate=false", "contact.dt_fraction=0.1"};
+  std::vector<std::string> sets = {"mill.length_m=0.06",
+                                   "run.end_time_s=0.9",
+                                   "drive.start_time_s=0.25",
+                                   "drive.ramp_time_s=0.1",
+                                   "analysis.settling_time_s=0.4",
+                                   "output.vtk_interval_s=0",
+                                   "output.torque_full_rate=false",
+                                   "contact.dt_fraction=0.1"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   const auto cfg = millsim::config::load_config(
       std::filesystem::path(MILLSIM_SOURCE_DIR) / "cases/sala/dry.toml", sets);
@@ -48,7 +52,8 @@ TEST(MillEnergy, BalanceClosesWithinOnePercentOfDriveWork) {
 }
 
 TEST(MillEnergy, BalanceClosesWithLinearSprings) {
-  const auto s = run_slice("linear", {"contact.normal_law=\"linear\"", "contact.rolling_law=\"none\""});
+  const auto s =
+      run_slice("linear", {"contact.normal_law=\"linear\"", "contact.rolling_law=\"none\""});
   ASSERT_GT(s["energy_J"]["drive_work"].get<double>(), 1.0);
   EXPECT_LT(s["energy_balance_error"].get<double>(), 0.01) << s["energy_J"].dump();
 }

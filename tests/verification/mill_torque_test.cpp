@@ -1,11 +1,11 @@
 // The drive torque against the angular-momentum theorem about the mill axis:
 //   ∫ τ_drive dt = ΔL_z + ∫ M g x_cm dt,
-// L_z = Σ m (x v_y − y v_x) + I ω_z. Ball-ball forces are internal (they act at one point, equal and
-// opposite) and gravity's moment is −M g x_cm, so the identity holds exactly for the true motion;
-// a wrong sign, a missed contact or a torque taken about the wrong point would break it by O(1).
-// Velocity Verlet satisfies the identity exactly in discrete form when the impulses are summed with
-// the trapezoid rule over the force evaluations (x_{n+1}×v_{n+1} − x_n×v_n = Δt/2 (x_n×F_n/m +
-// x_{n+1}×F_{n+1}/m)), so the tolerance (10⁻⁶ of the impulse) only covers round-off.
+// L_z = Σ m (x v_y − y v_x) + I ω_z. Ball-ball forces are internal (they act at one point, equal
+// and opposite) and gravity's moment is −M g x_cm, so the identity holds exactly for the true
+// motion; a wrong sign, a missed contact or a torque taken about the wrong point would break it by
+// O(1). Velocity Verlet satisfies the identity exactly in discrete form when the impulses are
+// summed with the trapezoid rule over the force evaluations (x_{n+1}×v_{n+1} − x_n×v_n = Δt/2
+// (x_n×F_n/m + x_{n+1}×F_{n+1}/m)), so the tolerance (10⁻⁶ of the impulse) only covers round-off.
 #include <gtest/gtest.h>
 
 #include "millsim/config/config.hpp"

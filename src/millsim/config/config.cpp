@@ -1,11 +1,11 @@
 #include "millsim/config/config.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <toml++/toml.h>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "millsim/core/error.hpp"
 
@@ -15,12 +15,18 @@ namespace {
 
 std::string type_name(KeyType t) {
   switch (t) {
-    case KeyType::real: return "a number";
-    case KeyType::integer: return "an integer";
-    case KeyType::boolean: return "true or false";
-    case KeyType::string: return "a string";
-    case KeyType::real_list: return "a list of numbers";
-    case KeyType::integer_list: return "a list of integers";
+    case KeyType::real:
+      return "a number";
+    case KeyType::integer:
+      return "an integer";
+    case KeyType::boolean:
+      return "true or false";
+    case KeyType::string:
+      return "a string";
+    case KeyType::real_list:
+      return "a list of numbers";
+    case KeyType::integer_list:
+      return "a list of integers";
   }
   return "?";
 }
@@ -81,7 +87,8 @@ void apply_override(toml::table& root, const std::string& assignment, const Sche
   if (!spec) {
     const std::string hint = schema.suggestion(key);
     throw InputError(key, value,
-                     "a known key" + (hint.empty() ? std::string() : " (did you mean " + hint + "?)") +
+                     "a known key" +
+                         (hint.empty() ? std::string() : " (did you mean " + hint + "?)") +
                          "; see docs/input-reference.md");
   }
   toml::table parsed;
@@ -117,11 +124,15 @@ const Config::Value& Config::get(const std::string& key, KeyType type) const {
   return it->second;
 }
 
-double Config::real(const std::string& key) const { return get(key, KeyType::real).real; }
+double Config::real(const std::string& key) const {
+  return get(key, KeyType::real).real;
+}
 long long Config::integer(const std::string& key) const {
   return get(key, KeyType::integer).integer;
 }
-bool Config::boolean(const std::string& key) const { return get(key, KeyType::boolean).boolean; }
+bool Config::boolean(const std::string& key) const {
+  return get(key, KeyType::boolean).boolean;
+}
 const std::string& Config::string(const std::string& key) const {
   return get(key, KeyType::string).string;
 }
@@ -135,7 +146,9 @@ bool Config::is_set(const std::string& key) const {
   const auto it = values_.find(key);
   return it != values_.end() && it->second.from_user;
 }
-bool Config::has_value(const std::string& key) const { return values_.count(key) > 0; }
+bool Config::has_value(const std::string& key) const {
+  return values_.count(key) > 0;
+}
 std::string Config::text_of(const std::string& key) const {
   const auto it = values_.find(key);
   return it == values_.end() ? "" : it->second.text;
@@ -155,91 +168,96 @@ Config parse_config(const std::string& toml_text, const std::filesystem::path& s
   Config cfg;
   cfg.source_ = source;
   // Walk the document: every leaf must be a known key with the right type and range.
-  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t,
-                                                                         const std::string& prefix) {
-    for (const auto& [k, node] : t) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      const KeySpec* spec = schema.find(key);
-      if (node.is_table()) {
-        if (spec || !schema.is_section(key)) {
-          const std::string hint = schema.suggestion(key);
-          throw InputError(key + location(node, source), node_text(node),
-                           spec ? type_name(spec->type)
-                                : "a known section" + (hint.empty() ? std::string() : " (did you mean " + hint + "?)") +
-                                      "; see docs/input-reference.md");
-        }
-        walk(*node.as_table(), key);
-        continue;
-      }
-      if (!spec) {
-        const std::string hint = schema.suggestion(key);
-        throw InputError(key + location(node, source), node_text(node),
-                         "a known key" +
+  std::function<void(const toml::table&, const std::string&)> walk =
+      [&](const toml::table& t, const std::string& prefix) {
+        for (const auto& [k, node] : t) {
+          const std::string key =
+              prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+          const KeySpec* spec = schema.find(key);
+          if (node.is_table()) {
+            if (spec || !schema.is_section(key)) {
+              const std::string hint = schema.suggestion(key);
+              throw InputError(
+                  key + location(node, source), node_text(node),
+                  spec ? type_name(spec->type)
+                       : "a known section" +
                              (hint.empty() ? std::string() : " (did you mean " + hint + "?)") +
                              "; see docs/input-reference.md");
-      }
-      Config::Value v;
-      v.type = spec->type;
-      v.from_user = true;
-      v.text = node_text(node);
-      const std::string where = key + location(node, source);
-      switch (spec->type) {
-        case KeyType::real:
-          if (!number_of(node, v.real)) throw InputError(where, v.text, type_name(spec->type));
-          check_range(schema, *spec, v.real, v.text);
-          break;
-        case KeyType::integer: {
-          const auto* i = node.as_integer();
-          if (!i) throw InputError(where, v.text, type_name(spec->type));
-          v.integer = i->get();
-          check_range(schema, *spec, static_cast<double>(v.integer), v.text);
-          break;
-        }
-        case KeyType::boolean: {
-          const auto* b = node.as_boolean();
-          if (!b) throw InputError(where, v.text, type_name(spec->type));
-          v.boolean = b->get();
-          break;
-        }
-        case KeyType::string: {
-          const auto* s = node.as_string();
-          if (!s) throw InputError(where, v.text, type_name(spec->type));
-          v.string = s->get();
-          if (!spec->choices.empty() &&
-              std::find(spec->choices.begin(), spec->choices.end(), v.string) == spec->choices.end())
-            throw InputError(where, v.text, "one of " + fmt::format("\"{}\"", fmt::join(spec->choices, "\", \"")));
-          break;
-        }
-        case KeyType::real_list:
-        case KeyType::integer_list: {
-          const auto* arr = node.as_array();
-          if (!arr) throw InputError(where, v.text, type_name(spec->type));
-          for (const auto& item : *arr) {
-            if (spec->type == KeyType::real_list) {
-              double x = 0;
-              if (!number_of(item, x)) throw InputError(where, v.text, type_name(spec->type));
-              check_range(schema, *spec, x, node_text(item));
-              v.reals.push_back(x);
-            } else {
-              const auto* i = item.as_integer();
+            }
+            walk(*node.as_table(), key);
+            continue;
+          }
+          if (!spec) {
+            const std::string hint = schema.suggestion(key);
+            throw InputError(key + location(node, source), node_text(node),
+                             "a known key" +
+                                 (hint.empty() ? std::string() : " (did you mean " + hint + "?)") +
+                                 "; see docs/input-reference.md");
+          }
+          Config::Value v;
+          v.type = spec->type;
+          v.from_user = true;
+          v.text = node_text(node);
+          const std::string where = key + location(node, source);
+          switch (spec->type) {
+            case KeyType::real:
+              if (!number_of(node, v.real)) throw InputError(where, v.text, type_name(spec->type));
+              check_range(schema, *spec, v.real, v.text);
+              break;
+            case KeyType::integer: {
+              const auto* i = node.as_integer();
               if (!i) throw InputError(where, v.text, type_name(spec->type));
-              check_range(schema, *spec, static_cast<double>(i->get()), node_text(item));
-              v.integers.push_back(i->get());
+              v.integer = i->get();
+              check_range(schema, *spec, static_cast<double>(v.integer), v.text);
+              break;
+            }
+            case KeyType::boolean: {
+              const auto* b = node.as_boolean();
+              if (!b) throw InputError(where, v.text, type_name(spec->type));
+              v.boolean = b->get();
+              break;
+            }
+            case KeyType::string: {
+              const auto* s = node.as_string();
+              if (!s) throw InputError(where, v.text, type_name(spec->type));
+              v.string = s->get();
+              if (!spec->choices.empty() && std::find(spec->choices.begin(), spec->choices.end(),
+                                                      v.string) == spec->choices.end())
+                throw InputError(
+                    where, v.text,
+                    "one of " + fmt::format("\"{}\"", fmt::join(spec->choices, "\", \"")));
+              break;
+            }
+            case KeyType::real_list:
+            case KeyType::integer_list: {
+              const auto* arr = node.as_array();
+              if (!arr) throw InputError(where, v.text, type_name(spec->type));
+              for (const auto& item : *arr) {
+                if (spec->type == KeyType::real_list) {
+                  double x = 0;
+                  if (!number_of(item, x)) throw InputError(where, v.text, type_name(spec->type));
+                  check_range(schema, *spec, x, node_text(item));
+                  v.reals.push_back(x);
+                } else {
+                  const auto* i = item.as_integer();
+                  if (!i) throw InputError(where, v.text, type_name(spec->type));
+                  check_range(schema, *spec, static_cast<double>(i->get()), node_text(item));
+                  v.integers.push_back(i->get());
+                }
+              }
+              break;
             }
           }
-          break;
+          cfg.values_[key] = std::move(v);
         }
-      }
-      cfg.values_[key] = std::move(v);
-    }
-  };
+      };
   walk(root, "");
 
   // Defaults for everything not given.
   for (const auto& spec : schema.keys()) {
     if (cfg.values_.count(spec.key) || spec.default_text.empty()) continue;
-    Config inner = parse_config(spec.key + " = " + spec.default_text, "(default)", {},
-                                Schema().add(spec));
+    Config inner =
+        parse_config(spec.key + " = " + spec.default_text, "(default)", {}, Schema().add(spec));
     Config::Value v = inner.values_.at(spec.key);
     v.from_user = false;
     cfg.values_[spec.key] = std::move(v);

@@ -19,12 +19,12 @@ class Config {
   const std::string& string(const std::string& key) const;
   std::vector<double> reals(const std::string& key) const;
   std::vector<long long> integers(const std::string& key) const;
-  bool is_set(const std::string& key) const;  // given in the file or by --set (not a default)
+  bool is_set(const std::string& key) const;     // given in the file or by --set (not a default)
   bool has_value(const std::string& key) const;  // set or has a default
 
   const std::filesystem::path& source() const { return source_; }
   const std::string& canonical_text() const { return canonical_; }  // every key, sorted, TOML
-  std::string text_of(const std::string& key) const;  // value as TOML text
+  std::string text_of(const std::string& key) const;                // value as TOML text
 
  private:
   friend Config parse_config(const std::string&, const std::filesystem::path&,

@@ -7,7 +7,8 @@ namespace millsim::config {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+// A named string object, not a literal: GCC 12 warns falsely (-Wrestrict) on `s.unit = "-"`.
+const std::string kDimensionless = "-";
 
 KeySpec real(std::string key, std::string def, std::string unit, double min, double max,
              std::string doc, bool min_excl = false, bool max_excl = false) {
@@ -39,7 +40,7 @@ KeySpec boolean(std::string key, std::string def, std::string doc) {
   s.key = std::move(key);
   s.type = KeyType::boolean;
   s.default_text = std::move(def);
-  s.unit = "-";
+  s.unit = kDimensionless;
   s.doc = std::move(doc);
   return s;
 }
@@ -49,7 +50,7 @@ KeySpec text(std::string key, std::string def, std::vector<std::string> choices,
   s.key = std::move(key);
   s.type = KeyType::string;
   s.default_text = std::move(def);
-  s.unit = "-";
+  s.unit = kDimensionless;
   s.choices = std::move(choices);
   s.doc = std::move(doc);
   return s;
@@ -93,7 +94,8 @@ Schema build() {
   s.add(real("mill.inner_diameter_m", "0.300", "m", 0.02, 20.0,
              "Inner diameter D of the drum shell (the lifters stand inside it)."));
   s.add(real("mill.length_m", "0.450", "m", 0.01, 50.0, "Inner length L of the drum."));
-  s.add(boolean("mill.end_walls", "true", "Close the drum with flat end walls at z = 0 and z = L."));
+  s.add(
+      boolean("mill.end_walls", "true", "Close the drum with flat end walls at z = 0 and z = L."));
   s.add(real("mill.facet_angle_deg", "1.0", "deg", 0.1, 10.0,
              "Angle subtended by one facet of the triangulated shell (smaller is smoother)."));
   s.add(text("mill.liner_stl", "\"\"", {},
@@ -138,19 +140,23 @@ Schema build() {
              "Ball count N = round(J (1 − porosity) πD²L/4 / V_ball). Ignored for "
              "`size_distribution = \"list\"`.",
              true));
-  s.add(real("charge.bed_porosity", "0.4", "-", 0.2, 0.8, "Void fraction of the ball bed at rest."));
+  s.add(
+      real("charge.bed_porosity", "0.4", "-", 0.2, 0.8, "Void fraction of the ball bed at rest."));
   s.add(text("charge.size_distribution", "\"mono\"", {"mono", "uniform", "list"},
              "`mono`: all balls of `diameter_m`; `uniform`: diameters uniformly distributed in "
              "[`diameter_min_m`, `diameter_max_m`] by number; `list`: exactly `counts[i]` balls of "
              "`sizes_m[i]`."));
   s.add(positive("charge.diameter_m", "0.020", "m", 10.0, "Ball diameter of a `mono` charge."));
-  s.add(positive("charge.diameter_min_m", "", "m", 10.0, "Smallest diameter of a `uniform` charge."));
-  s.add(positive("charge.diameter_max_m", "", "m", 10.0, "Largest diameter of a `uniform` charge."));
+  s.add(
+      positive("charge.diameter_min_m", "", "m", 10.0, "Smallest diameter of a `uniform` charge."));
+  s.add(
+      positive("charge.diameter_max_m", "", "m", 10.0, "Largest diameter of a `uniform` charge."));
   {
     KeySpec k = positive("charge.sizes_m", "", "m", 10.0, "Ball diameters of a `list` charge.");
     k.type = KeyType::real_list;
     s.add(k);
-    KeySpec c = integer("charge.counts", "", 0, 10'000'000, "Ball counts of a `list` charge, one per size.");
+    KeySpec c = integer("charge.counts", "", 0, 10'000'000,
+                        "Ball counts of a `list` charge, one per size.");
     c.type = KeyType::integer_list;
     s.add(c);
   }
@@ -161,9 +167,10 @@ Schema build() {
              "a fraction of the gap, placed lowest first, then fall and settle."));
 
   // [contact]
-  s.add(text("contact.normal_law", "\"hertz\"", {"hertz", "linear"},
-             "Normal contact law: Hertz, or a linear spring; both with viscous damping set from the "
-             "restitution."));
+  s.add(
+      text("contact.normal_law", "\"hertz\"", {"hertz", "linear"},
+           "Normal contact law: Hertz, or a linear spring; both with viscous damping set from the "
+           "restitution."));
   s.add(text("contact.rolling_law", "\"epsd\"", {"epsd", "none"},
              "Rolling resistance law: elastic-plastic spring-dashpot (Ai et al. 2011) or none."));
   s.add(boolean("contact.tangential_damping", "true",
@@ -198,10 +205,11 @@ Schema build() {
   s.add(real("analysis.settling_time_s", "1.5", "s", 0.0, 1e6,
              "Samples before this time are excluded from all averages; averages use whole "
              "revolutions after it. Must be after the ramp and before the end."));
-  s.add(text("analysis.sampling", "\"interval_mean\"", {"interval_mean", "instantaneous"},
-             "`interval_mean`: each sample is the mean of the full-rate torque over its sampling "
-             "interval (the low-pass of a load cell on a torque arm); `instantaneous`: the value at "
-             "the sampling instant."));
+  s.add(
+      text("analysis.sampling", "\"interval_mean\"", {"interval_mean", "instantaneous"},
+           "`interval_mean`: each sample is the mean of the full-rate torque over its sampling "
+           "interval (the low-pass of a load cell on a torque arm); `instantaneous`: the value at "
+           "the sampling instant."));
   s.add(positive("analysis.charge_shape_interval_s", "0.02", "s", 1e6,
                  "Interval between snapshots used for the toe and shoulder angles."));
 

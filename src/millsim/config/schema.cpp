@@ -1,8 +1,8 @@
 #include "millsim/config/schema.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <set>
 #include <sstream>
 
@@ -33,12 +33,18 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string type_text(KeyType t) {
   switch (t) {
-    case KeyType::real: return "number";
-    case KeyType::integer: return "integer";
-    case KeyType::boolean: return "boolean";
-    case KeyType::string: return "string";
-    case KeyType::real_list: return "list of numbers";
-    case KeyType::integer_list: return "list of integers";
+    case KeyType::real:
+      return "number";
+    case KeyType::integer:
+      return "integer";
+    case KeyType::boolean:
+      return "boolean";
+    case KeyType::string:
+      return "string";
+    case KeyType::real_list:
+      return "list of numbers";
+    case KeyType::integer_list:
+      return "list of integers";
   }
   return "?";
 }

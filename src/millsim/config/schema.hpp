@@ -12,7 +12,7 @@ namespace millsim::config {
 enum class KeyType { real, integer, boolean, string, real_list, integer_list };
 
 struct KeySpec {
-  std::string key;      // dotted path, e.g. "mill.inner_diameter_m"
+  std::string key;  // dotted path, e.g. "mill.inner_diameter_m"
   KeyType type = KeyType::real;
   std::string default_text;  // TOML literal of the default; empty: the key has no default
   std::string unit;          // SI unit, "-" for dimensionless
@@ -31,8 +31,8 @@ class Schema {
   bool is_section(const std::string& prefix) const;  // some key starts with "prefix."
   const std::vector<KeySpec>& keys() const { return keys_; }
   std::vector<std::string> sections() const;
-  std::string range_text(const KeySpec& spec) const;  // "(0, 20]" etc.
-  std::string markdown() const;  // the input reference
+  std::string range_text(const KeySpec& spec) const;             // "(0, 20]" etc.
+  std::string markdown() const;                                  // the input reference
   std::string suggestion(const std::string& unknown_key) const;  // closest known key, or ""
 
  private:

@@ -43,8 +43,12 @@ RollingLaw rolling_law_from_name(const std::string& name) {
   throw InputError("contact.rolling_law", name, "\"epsd\" or \"none\"");
 }
 
-std::string to_string(NormalLaw law) { return law == NormalLaw::hertz ? "hertz" : "linear"; }
-std::string to_string(RollingLaw law) { return law == RollingLaw::epsd ? "epsd" : "none"; }
+std::string to_string(NormalLaw law) {
+  return law == NormalLaw::hertz ? "hertz" : "linear";
+}
+std::string to_string(RollingLaw law) {
+  return law == RollingLaw::epsd ? "epsd" : "none";
+}
 
 double restitution_for_damping(NormalLaw law, double alpha) {
   // RK4 on y = (x, x') from x = 0, x' = 1 until the overlap closes; the force is clipped at zero
@@ -135,7 +139,7 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
   const Vec3& n = kin.normal;
   const double delta = kin.overlap_m;
   const double vn = kin.velocity_rel_m_s.dot(n);  // < 0 while approaching
-  const double delta_rate = -vn;                    // dδ/dt
+  const double delta_rate = -vn;                  // dδ/dt
   const Vec3 vt = kin.velocity_rel_m_s - vn * n;
 
   // Normal part: elastic force, tangent stiffness, stored energy.
@@ -159,7 +163,8 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
   out.dissipated_normal_J = (f_normal - f_elastic) * delta_rate * dt_s;
 
   // Tangential part: incremental spring with Coulomb limit (Cundall & Strack 1979).
-  const double eta_t = law.tangential_damping ? law.damping_alpha * std::sqrt(kin.m_eff_kg * k_t) : 0.0;
+  const double eta_t =
+      law.tangential_damping ? law.damping_alpha * std::sqrt(kin.m_eff_kg * k_t) : 0.0;
   Vec3 xi = project_keep_length(history.tangential_spring_m, n) + vt * dt_s;
   Vec3 f_damp_t = -eta_t * vt;
   Vec3 f_t = -k_t * xi + f_damp_t;
@@ -190,7 +195,8 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
     if (full_mobilisation) m_spring *= (m_norm > 0.0 ? m_max / m_norm : 0.0);
     Vec3 m_damp = Vec3::Zero();
     if (!full_mobilisation && law.props.rolling_damping > 0.0) {
-      const double inertia = 1.4 * kin.m_eff_kg * R * R;  // (I + m R²) of a sphere about its contact
+      const double inertia =
+          1.4 * kin.m_eff_kg * R * R;  // (I + m R²) of a sphere about its contact
       m_damp = -2.0 * law.props.rolling_damping * std::sqrt(inertia * k_r) * w;
     }
     history.rolling_moment_Nm = m_spring;

@@ -11,7 +11,7 @@
 
 namespace millsim::dem {
 
-NormalLaw normal_law_from_name(const std::string& name);  // "hertz" | "linear"
+NormalLaw normal_law_from_name(const std::string& name);    // "hertz" | "linear"
 RollingLaw rolling_law_from_name(const std::string& name);  // "none" | "epsd"
 std::string to_string(NormalLaw law);
 std::string to_string(RollingLaw law);
@@ -55,21 +55,21 @@ struct ContactHistory {
 
 // Relative kinematics of one contact, all in the lab frame, seen from ball i.
 struct ContactKinematics {
-  Vec3 normal;               // unit normal from the partner towards ball i
-  double overlap_m;          // δ > 0
-  Vec3 velocity_rel_m_s;     // velocity of i's material at the contact point minus the partner's
-  Vec3 omega_rel_rad_s;      // ω_i − ω_partner (for rolling)
-  double R_eff_m;            // R* = R_i R_j / (R_i + R_j), or R_i against a wall
-  double m_eff_kg;           // m* = m_i m_j / (m_i + m_j), or m_i against a wall
+  Vec3 normal;            // unit normal from the partner towards ball i
+  double overlap_m;       // δ > 0
+  Vec3 velocity_rel_m_s;  // velocity of i's material at the contact point minus the partner's
+  Vec3 omega_rel_rad_s;   // ω_i − ω_partner (for rolling)
+  double R_eff_m;         // R* = R_i R_j / (R_i + R_j), or R_i against a wall
+  double m_eff_kg;        // m* = m_i m_j / (m_i + m_j), or m_i against a wall
 };
 
 // The parts of a contact force that do non-conservative work, and how the springs' stored energy
 // changed in this step: enough to book the dissipation once the step's velocities are known.
 struct ContactWork {
   Vec3 normal = Vec3::Zero();
-  double normal_damping_N = 0.0;          // F_n − F_e along the normal (clipping included)
-  Vec3 tangential_N = Vec3::Zero();       // whole tangential force (spring + damping)
-  Vec3 rolling_Nm = Vec3::Zero();         // whole rolling moment
+  double normal_damping_N = 0.0;     // F_n − F_e along the normal (clipping included)
+  Vec3 tangential_N = Vec3::Zero();  // whole tangential force (spring + damping)
+  Vec3 rolling_Nm = Vec3::Zero();    // whole rolling moment
   double tangential_energy_change_J = 0.0;
   double rolling_energy_change_J = 0.0;
 };
@@ -91,13 +91,13 @@ struct ContactResult {
   Vec3 force_N = Vec3::Zero();
   Vec3 rolling_torque_Nm = Vec3::Zero();
   ContactWork work;
-  double normal_force_N = 0.0;          // magnitude of the normal part, ≥ 0
-  double elastic_energy_J = 0.0;        // normal + tangential + rolling springs, end of step
+  double normal_force_N = 0.0;    // magnitude of the normal part, ≥ 0
+  double elastic_energy_J = 0.0;  // normal + tangential + rolling springs, end of step
   // The same dissipation booked with the velocities passed in (those at the force evaluation):
   // first-order accurate in Δt; DemSystem books contact_dissipation() after the final kick.
-  double dissipated_normal_J = 0.0;     // normal viscous damping during this step
-  double dissipated_tangential_J = 0.0; // sliding friction and tangential damping
-  double dissipated_rolling_J = 0.0;    // rolling friction and rolling damping
+  double dissipated_normal_J = 0.0;      // normal viscous damping during this step
+  double dissipated_tangential_J = 0.0;  // sliding friction and tangential damping
+  double dissipated_rolling_J = 0.0;     // rolling friction and rolling damping
 };
 
 ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,

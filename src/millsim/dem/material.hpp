@@ -17,7 +17,8 @@ struct Material {
 enum class NormalLaw { hertz, linear };
 enum class RollingLaw { none, epsd };
 
-// Effective elastic constants of two bodies in contact (Johnson 1985, Contact Mechanics, §4 and §7).
+// Effective elastic constants of two bodies in contact (Johnson 1985, Contact Mechanics, §4 and
+// §7).
 struct EffectiveElastic {
   double E_star_Pa;  // 1/E* = (1-ν1²)/E1 + (1-ν2²)/E2
   double G_star_Pa;  // 1/G* = (2-ν1)/G1 + (2-ν2)/G2   (Mindlin 1949)
@@ -33,10 +34,10 @@ inline EffectiveElastic effective_elastic(const Material& a, const Material& b) 
 
 // What the user specifies for a pair of materials.
 struct PairProperties {
-  double restitution = 0.5;          // normal coefficient of restitution, (0, 1]
-  double sliding_friction = 0.3;     // Coulomb coefficient μ
-  double rolling_friction = 0.0;     // dimensionless μ_r: limiting rolling moment μ_r R* F_n
-  double rolling_damping = 0.0;      // EPSD viscous damping ratio of the rolling spring
+  double restitution = 0.5;       // normal coefficient of restitution, (0, 1]
+  double sliding_friction = 0.3;  // Coulomb coefficient μ
+  double rolling_friction = 0.0;  // dimensionless μ_r: limiting rolling moment μ_r R* F_n
+  double rolling_damping = 0.0;   // EPSD viscous damping ratio of the rolling spring
 };
 
 }  // namespace millsim::dem

@@ -1,8 +1,8 @@
 #include "millsim/dem/system.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
@@ -24,7 +24,7 @@ struct WallCandidate {
   spatial::Feature feature;
   Index node_a, node_b;  // global node ids of the feature (edge: both; vertex: node_a)
   Vec3 point_body;
-  Vec3 normal_body;      // from the wall towards the ball centre
+  Vec3 normal_body;  // from the wall towards the ball centre
   double overlap_m;
 };
 
@@ -55,7 +55,8 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
     wall_names_.push_back(w.name);
   }
   // Wall cells of one radius: a ball looks at the triangles within reach of its own cell only.
-  if (!walls_.empty()) wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
+  if (!walls_.empty())
+    wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
   wall_loads_.assign(walls_.size(), WallLoad{});
 
   for (int buf = 0; buf < 2; ++buf) {
@@ -235,7 +236,8 @@ void DemSystem::wall_forces(std::size_t b) {
   std::array<WallCandidate, kMaxCandidates> cand;
   int nc = 0;
   for (std::size_t k = first; k != last; ++k) {
-    // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch it.
+    // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch
+    // it.
     const Eigen::Vector4d& plane = wall_grid_.plane(k);
     if (std::abs(plane.x() * x.x() + plane.y() * x.y() + plane.z() * x.z() - plane.w()) >= radius)
       continue;
@@ -244,16 +246,22 @@ void DemSystem::wall_forces(std::size_t b) {
     const auto& tri = mesh.triangles[ref->triangle];
     const Vec3& a = mesh.nodes_m[tri[0]];
     const Vec3 face_normal = plane.head<3>();
-    const spatial::ClosestPoint cp = spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]],
-                                                                        mesh.nodes_m[tri[2]]);
+    const spatial::ClosestPoint cp =
+        spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]], mesh.nodes_m[tri[2]]);
     const Vec3 d = x - cp.point;
     const double dist2 = d.squaredNorm();
     if (dist2 >= radius * radius) continue;
     // A ball whose centre lies behind a face it touches is on the wall's back side: skip.
     if (cp.feature == spatial::Feature::face && d.dot(face_normal) <= 0.0) continue;
     const double dist = std::sqrt(dist2);
-    WallCandidate c{ref->surface, ref->triangle, cp.feature, -1, -1, cp.point,
-                    dist > 0.0 ? Vec3(d / dist) : face_normal, radius - dist};
+    WallCandidate c{ref->surface,
+                    ref->triangle,
+                    cp.feature,
+                    -1,
+                    -1,
+                    cp.point,
+                    dist > 0.0 ? Vec3(d / dist) : face_normal,
+                    radius - dist};
     if (cp.feature == spatial::Feature::edge) {
       c.node_a = std::min(tri[cp.first], tri[cp.second]);
       c.node_b = std::max(tri[cp.first], tri[cp.second]);
@@ -285,7 +293,8 @@ void DemSystem::wall_forces(std::size_t b) {
       } else {  // vertex
         if (o.feature == spatial::Feature::face && triangle_has_node(tri_o, c.node_a))
           keep[i] = false;
-        else if (o.feature == spatial::Feature::edge && (o.node_a == c.node_a || o.node_b == c.node_a))
+        else if (o.feature == spatial::Feature::edge &&
+                 (o.node_a == c.node_a || o.node_b == c.node_a))
           keep[i] = false;
         else if (o.feature == spatial::Feature::vertex && o.node_a == c.node_a && j < i)
           keep[i] = false;
@@ -343,12 +352,13 @@ void DemSystem::wall_forces(std::size_t b) {
     const Vec3 p = rot * c.point_body;  // contact point on the wall, lab frame
     const Vec3 branch = p - x_lab;
     const Vec3 v_wall = omega_wall.cross(p);
-    const ContactKinematics kin{n,
-                                c.overlap_m,
-                                balls_.velocity_m_s[b] + balls_.omega_rad_s[b].cross(branch) - v_wall,
-                                balls_.omega_rad_s[b] - omega_wall,
-                                radius,
-                                balls_.mass_kg[b]};
+    const ContactKinematics kin{
+        n,
+        c.overlap_m,
+        balls_.velocity_m_s[b] + balls_.omega_rad_s[b].cross(branch) - v_wall,
+        balls_.omega_rad_s[b] - omega_wall,
+        radius,
+        balls_.mass_kg[b]};
     const ContactResult r = evaluate_contact(ball_wall_, kin, slot.history, dt);
     wall_force_[b] += r.force_N;
     wall_torque_[b] += branch.cross(r.force_N) + r.rolling_torque_Nm;
@@ -494,8 +504,8 @@ void DemSystem::book_dissipation() {
     }
     for (int c = 0; c < wall_slot_count_[wall_buffer_][i]; ++c) {
       const WallSlot& slot = wall_slots_[wall_buffer_][i][c];
-      const Vec3 v_rel = vi + wi.cross(slot.point_lab - balls_.position_m[i]) -
-                         omega_wall.cross(slot.point_lab);
+      const Vec3 v_rel =
+          vi + wi.cross(slot.point_lab - balls_.position_m[i]) - omega_wall.cross(slot.point_lab);
       const ContactDissipation d = contact_dissipation(slot.work, v_rel, wi - omega_wall, dt);
       dn += d.normal_J;
       dtan += d.tangential_J;

@@ -18,7 +18,7 @@ namespace millsim::dem {
 struct DemSettings {
   Vec3 gravity_m_s2 = Vec3(0.0, -9.80665, 0.0);
   double dt_s = 1e-6;
-  double skin_m = 0.0;  // Verlet skin; 0 picks 10 % of the largest radius
+  double skin_m = 0.0;                         // Verlet skin; 0 picks 10 % of the largest radius
   Vec3 domain_lower_m = Vec3::Constant(-1.0);  // balls leaving this box stop the run
   Vec3 domain_upper_m = Vec3::Constant(1.0);
   // Contacts of one ball with wall triangles whose normals differ by less than this are one
@@ -29,15 +29,15 @@ struct DemSettings {
 
 // Load the balls put on one wall surface during the last force evaluation (lab frame).
 struct WallLoad {
-  Vec3 force_N = Vec3::Zero();   // force of the balls on the wall
-  double torque_z_Nm = 0.0;      // moment of that force about the z axis
+  Vec3 force_N = Vec3::Zero();  // force of the balls on the wall
+  double torque_z_Nm = 0.0;     // moment of that force about the z axis
 };
 
 struct EnergyBudget {
   double kinetic_J = 0.0;
-  double potential_J = 0.0;  // −Σ m g·x
-  double elastic_J = 0.0;    // stored in contact springs
-  double drive_work_J = 0.0; // work done by the moving walls on the balls since the start
+  double potential_J = 0.0;   // −Σ m g·x
+  double elastic_J = 0.0;     // stored in contact springs
+  double drive_work_J = 0.0;  // work done by the moving walls on the balls since the start
   double dissipated_normal_J = 0.0;
   double dissipated_tangential_J = 0.0;
   double dissipated_rolling_J = 0.0;
@@ -81,8 +81,8 @@ class DemSystem {
     Index surface = -1;
     Vec3 point_body = Vec3::Zero();
     ContactHistory history;
-    ContactWork work;                  // of the last evaluation, booked after the final kick
-    Vec3 point_lab = Vec3::Zero();     // contact point of the last evaluation
+    ContactWork work;               // of the last evaluation, booked after the final kick
+    Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
   };
 
   void rebuild_neighbours();

@@ -14,10 +14,10 @@ namespace millsim::geometry {
 using Triangle = std::array<Index, 3>;
 
 struct Surface {
-  std::string name;                      // e.g. "shell", "lifters", "end_walls", "liner"
-  std::vector<Vec3> nodes_m;             // current node positions (lab frame)
-  std::vector<Vec3> velocities_m_s;      // current node velocities (lab frame)
-  std::vector<Vec3> forces_N;            // forces applied to the nodes by couplings (accumulated)
+  std::string name;                  // e.g. "shell", "lifters", "end_walls", "liner"
+  std::vector<Vec3> nodes_m;         // current node positions (lab frame)
+  std::vector<Vec3> velocities_m_s;  // current node velocities (lab frame)
+  std::vector<Vec3> forces_N;        // forces applied to the nodes by couplings (accumulated)
   std::vector<Triangle> triangles;
 
   std::size_t node_count() const { return nodes_m.size(); }

@@ -6,8 +6,8 @@
 
 #include <cerrno>
 #include <cstdlib>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <utility>
 
 #include "millsim/core/error.hpp"
@@ -116,8 +116,9 @@ CsvTable read_csv(const std::filesystem::path& path) {
   auto split = [](const std::string& text) {
     std::vector<std::string> fields;
     std::size_t start = 0;
-    for (std::size_t comma = text.find(','); ; comma = text.find(',', start)) {
-      fields.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    for (std::size_t comma = text.find(',');; comma = text.find(',', start)) {
+      fields.push_back(
+          text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }

@@ -1,8 +1,8 @@
 #include "millsim/sim/charge.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <random>
 
 #include "millsim/core/constants.hpp"

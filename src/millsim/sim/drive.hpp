@@ -1,4 +1,5 @@
-// Prescribed rotation of the mill: at rest until the start time, a linear speed ramp, then constant.
+// Prescribed rotation of the mill: at rest until the start time, a linear speed ramp, then
+// constant.
 #pragma once
 
 #include <algorithm>

@@ -21,7 +21,8 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   const fs::path scenario = run_dir / "scenario.toml";
   const fs::path full = run_dir / "torque_full.csv";
   if (!fs::exists(scenario))
-    throw InputError("run folder", run_dir.string(), "a millsim run folder (scenario.toml missing)");
+    throw InputError("run folder", run_dir.string(),
+                     "a millsim run folder (scenario.toml missing)");
   if (!fs::exists(full))
     throw InputError("run folder", run_dir.string(),
                      "a run with torque_full.csv (run it with output.torque_full_rate = true)");
@@ -55,8 +56,9 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   io::write_torque_samples(run_dir / "torque.csv", meter.samples());
   io::write_torque_by_angle(run_dir / "torque_by_angle.csv", r);
 
-  nlohmann::json summary =
-      fs::exists(run_dir / "summary.json") ? io::read_json(run_dir / "summary.json") : nlohmann::json::object();
+  nlohmann::json summary = fs::exists(run_dir / "summary.json")
+                               ? io::read_json(run_dir / "summary.json")
+                               : nlohmann::json::object();
   summary["torque_mean_Nm"] = r.mean_torque_Nm;
   summary["torque_std_Nm"] = r.torque_std_Nm;
   summary["power_net_W"] = r.power_W;

@@ -7,7 +7,9 @@
 
 namespace millsim::sim {
 
-double Scenario::omega_rad_s() const { return drive.speed_rpm * 2.0 * kPi / kSecondsPerMinute; }
+double Scenario::omega_rad_s() const {
+  return drive.speed_rpm * 2.0 * kPi / kSecondsPerMinute;
+}
 
 namespace {
 
@@ -34,7 +36,9 @@ std::optional<double> optional_real(const config::Config& c, const std::string& 
   return c.real(key);
 }
 
-std::string num(double v) { return fmt::format("{:g}", v); }
+std::string num(double v) {
+  return fmt::format("{:g}", v);
+}
 
 }  // namespace
 
@@ -54,8 +58,9 @@ Scenario build_scenario(const config::Config& c) {
   s.drum.max_facet_angle_deg = c.real("mill.facet_angle_deg");
   auto& l = s.drum.lifters;
   l.count = static_cast<int>(c.integer("mill.lifters.count"));
-  l.profile = c.string("mill.lifters.profile") == "trapezoidal" ? geometry::LifterProfile::trapezoidal
-                                                               : geometry::LifterProfile::rectangular;
+  l.profile = c.string("mill.lifters.profile") == "trapezoidal"
+                  ? geometry::LifterProfile::trapezoidal
+                  : geometry::LifterProfile::rectangular;
   l.height_m = c.real("mill.lifters.height_m");
   l.width_m = c.real("mill.lifters.width_m");
   l.face_angle_deg = c.real("mill.lifters.face_angle_deg");
@@ -64,8 +69,8 @@ Scenario build_scenario(const config::Config& c) {
   if (l.count > 0 && l.height_m >= 0.5 * radius)
     throw InputError("mill.lifters.height_m", num(l.height_m),
                      fmt::format("less than half the mill radius ({} m)", num(0.5 * radius)));
-  if (l.profile == geometry::LifterProfile::rectangular && c.is_set("mill.lifters.face_angle_deg") &&
-      l.face_angle_deg != 0.0)
+  if (l.profile == geometry::LifterProfile::rectangular &&
+      c.is_set("mill.lifters.face_angle_deg") && l.face_angle_deg != 0.0)
     throw InputError("mill.lifters.face_angle_deg", num(l.face_angle_deg),
                      "0 for rectangular lifters (set mill.lifters.profile = \"trapezoidal\")");
   const std::string stl = c.string("mill.liner_stl");
@@ -119,7 +124,8 @@ Scenario build_scenario(const config::Config& c) {
       sum_d += static_cast<double>(ch.counts[i]) * ch.sizes_m[i];
       d_max = std::max(d_max, ch.sizes_m[i]);
     }
-    if (total < 1) throw InputError("charge.counts", c.text_of("charge.counts"), "at least one ball");
+    if (total < 1)
+      throw InputError("charge.counts", c.text_of("charge.counts"), "at least one ball");
     d_mean = sum_d / total;
   }
   const double free_radius = radius - (l.count > 0 ? l.height_m : 0.0);
@@ -143,9 +149,9 @@ Scenario build_scenario(const config::Config& c) {
   if (c.has_value("drive.speed_rpm"))
     dr.speed_rpm = c.real("drive.speed_rpm");
   else
-    dr.speed_rpm = (c.has_value("drive.fraction_of_critical") ? c.real("drive.fraction_of_critical")
-                                                              : 0.75) *
-                   dr.critical_speed_rpm;
+    dr.speed_rpm =
+        (c.has_value("drive.fraction_of_critical") ? c.real("drive.fraction_of_critical") : 0.75) *
+        dr.critical_speed_rpm;
   dr.start_time_s = c.real("drive.start_time_s");
   dr.ramp_time_s = c.real("drive.ramp_time_s");
 
@@ -184,7 +190,8 @@ Scenario build_scenario(const config::Config& c) {
                      fmt::format("less than run.end_time_s = {} s", num(s.end_time_s)));
 
   const std::string dir = c.string("output.directory");
-  s.output.directory = dir.empty() ? std::filesystem::path("runs") / s.name : std::filesystem::path(dir);
+  s.output.directory =
+      dir.empty() ? std::filesystem::path("runs") / s.name : std::filesystem::path(dir);
   s.output.vtk_interval_s = c.real("output.vtk_interval_s");
   s.output.torque_full_rate = c.boolean("output.torque_full_rate");
   s.output.energy_interval_s = c.real("output.energy_interval_s");

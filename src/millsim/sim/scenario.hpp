@@ -45,15 +45,15 @@ struct OutputSpec {
 };
 
 struct Scenario {
-  std::string name;                  // file stem
-  std::filesystem::path source;      // the scenario file
-  std::string canonical_text;        // every key with its value: hashed into the summary
+  std::string name;              // file stem
+  std::filesystem::path source;  // the scenario file
+  std::string canonical_text;    // every key with its value: hashed into the summary
   double end_time_s = 0.0;
   unsigned seed = 1;
   int threads = 0;
 
   geometry::DrumSpec drum;
-  std::filesystem::path liner_stl;   // empty: parametric
+  std::filesystem::path liner_stl;  // empty: parametric
   double liner_stl_unit_m = 1.0;
   dem::Material ball_material, liner_material;
   ChargeSpec charge;

@@ -1,10 +1,10 @@
 #include "millsim/sim/simulation.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
-#include <unistd.h>
 
 #include "millsim/analysis/charge_shape.hpp"
 #include "millsim/analysis/torque_meter.hpp"
@@ -86,16 +86,20 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   const double d_min = *std::min_element(diameters.begin(), diameters.end());
   const double r_min = 0.5 * d_min;
   const double m_min = s.ball_material.density_kg_m3 * kPi / 6.0 * d_min * d_min * d_min;
-  dem::PairLaw hertz_bb = dem::make_pair_law(dem::NormalLaw::hertz, s.rolling_law, s.ball_material,
-                                             s.ball_material, s.ball_ball, 0.0, s.tangential_damping);
+  dem::PairLaw hertz_bb =
+      dem::make_pair_law(dem::NormalLaw::hertz, s.rolling_law, s.ball_material, s.ball_material,
+                         s.ball_ball, 0.0, s.tangential_damping);
   const double tc_hertz_bb = dem::contact_time_s(hertz_bb, 0.5 * r_min, 0.5 * m_min, v_ref);
   double k_linear = 0.0;
   if (s.normal_law == dem::NormalLaw::linear)
-    k_linear = s.linear_stiffness_N_m.value_or(0.5 * m_min * kPi * kPi / (tc_hertz_bb * tc_hertz_bb));
-  const dem::PairLaw bb = dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material,
-                                             s.ball_material, s.ball_ball, k_linear, s.tangential_damping);
-  const dem::PairLaw bw = dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material,
-                                             s.liner_material, s.ball_liner, k_linear, s.tangential_damping);
+    k_linear =
+        s.linear_stiffness_N_m.value_or(0.5 * m_min * kPi * kPi / (tc_hertz_bb * tc_hertz_bb));
+  const dem::PairLaw bb =
+      dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material, s.ball_material, s.ball_ball,
+                         k_linear, s.tangential_damping);
+  const dem::PairLaw bw =
+      dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material, s.liner_material,
+                         s.ball_liner, k_linear, s.tangential_damping);
   const double tc = std::min(dem::contact_time_s(bb, 0.5 * r_min, 0.5 * m_min, v_ref),
                              dem::contact_time_s(bw, r_min, m_min, v_ref));
   const double dt = s.dt_s.value_or(s.dt_fraction * tc);
@@ -112,7 +116,8 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
       lo = lo.cwiseMin(Vec3(-r, -r, p.z()));
       hi = hi.cwiseMax(Vec3(r, r, p.z()));
     }
-  const double margin = 0.05 * (hi - lo).maxCoeff() + *std::max_element(diameters.begin(), diameters.end());
+  const double margin =
+      0.05 * (hi - lo).maxCoeff() + *std::max_element(diameters.begin(), diameters.end());
   settings.domain_lower_m = lo - Vec3::Constant(margin);
   settings.domain_upper_m = hi + Vec3::Constant(margin);
 
@@ -126,7 +131,8 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
     v_balls += kPi / 6.0 * d * d * d;
   }
   info_.diameter_mean_m = sum_d / static_cast<double>(diameters.size());
-  info_.filling_fraction = v_balls / ((1.0 - s.charge.bed_porosity) * kPi * R * R * s.drum.length_m);
+  info_.filling_fraction =
+      v_balls / ((1.0 - s.charge.bed_porosity) * kPi * R * R * s.drum.length_m);
   info_.critical_speed_rpm = s.drive.critical_speed_rpm;
   info_.speed_rpm = s.drive.speed_rpm;
   info_.contact_time_s = tc;
@@ -135,8 +141,9 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   info_.steps = static_cast<long long>(std::ceil(s.end_time_s / dt - 1e-9));
   for (const auto& w : walls) info_.wall_triangles += w.triangles.size();
   const int threads = s.threads > 0 ? s.threads : thread_count();
-  info_.estimated_wall_time_s = static_cast<double>(info_.steps) * static_cast<double>(info_.balls) *
-                                kEstimatedSecondsPerBallStep / std::max(1, threads);
+  info_.estimated_wall_time_s = static_cast<double>(info_.steps) *
+                                static_cast<double>(info_.balls) * kEstimatedSecondsPerBallStep /
+                                std::max(1, threads);
 
   drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
   dem_ = std::make_unique<dem::DemSystem>(std::move(balls), bb, bw, std::move(walls), settings);
@@ -151,7 +158,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   const fs::path out = options.out_dir;
   std::error_code ec;
   fs::create_directories(out / "vtk", ec);
-  if (ec) throw Error(fmt::format("cannot create the output folder {}: {}", out.string(), ec.message()));
+  if (ec)
+    throw Error(fmt::format("cannot create the output folder {}: {}", out.string(), ec.message()));
   {
     std::FILE* probe = std::fopen((out / ".write_test").string().c_str(), "w");
     if (!probe || std::fputs("ok", probe) < 0 || std::fclose(probe) != 0)
@@ -163,7 +171,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   {
     std::FILE* f = std::fopen((out / "scenario.toml").string().c_str(), "w");
     if (!f) throw Error("cannot write " + (out / "scenario.toml").string());
-    std::fputs(("# Every key of the run's scenario, defaults included (" + s.source.string() + ")\n").c_str(), f);
+    std::fputs(
+        ("# Every key of the run's scenario, defaults included (" + s.source.string() + ")\n")
+            .c_str(),
+        f);
     std::fputs(s.canonical_text.c_str(), f);
     std::fclose(f);
   }
@@ -181,12 +192,12 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   io::CsvWriter torque_csv(out / "torque.csv", {"time_s", "angle_deg", "torque_Nm"});
   std::unique_ptr<io::CsvWriter> full_csv;
   if (s.output.torque_full_rate)
-    full_csv = std::make_unique<io::CsvWriter>(out / "torque_full.csv",
-                                               std::vector<std::string>{"time_s", "angle_deg", "torque_Nm"});
-  io::CsvWriter energy_csv(out / "energy.csv",
-                           {"time_s", "drive_work_J", "kinetic_J", "potential_J", "elastic_J",
-                            "dissipated_normal_J", "dissipated_tangential_J", "dissipated_rolling_J",
-                            "balance_residual_J"});
+    full_csv = std::make_unique<io::CsvWriter>(
+        out / "torque_full.csv", std::vector<std::string>{"time_s", "angle_deg", "torque_Nm"});
+  io::CsvWriter energy_csv(
+      out / "energy.csv",
+      {"time_s", "drive_work_J", "kinetic_J", "potential_J", "elastic_J", "dissipated_normal_J",
+       "dissipated_tangential_J", "dissipated_rolling_J", "balance_residual_J"});
   io::PvdSeries series(out / "series.pvd");
 
   dem.set_wall_motion(0.0, 0.0);
@@ -207,9 +218,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
   auto write_energy = [&](double t) {
     const dem::EnergyBudget e = dem.energy();
-    energy_csv.write_row({t, e.drive_work_J, e.kinetic_J, e.potential_J - e0.potential_J, e.elastic_J,
-                    e.dissipated_normal_J, e.dissipated_tangential_J, e.dissipated_rolling_J,
-                    residual(e0, e)});
+    energy_csv.write_row({t, e.drive_work_J, e.kinetic_J, e.potential_J - e0.potential_J,
+                          e.elastic_J, e.dissipated_normal_J, e.dissipated_tangential_J,
+                          e.dissipated_rolling_J, residual(e0, e)});
   };
   int frame = 0;
   auto write_frame = [&](double t) {
@@ -219,7 +230,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);
     const std::string balls_name = fmt::format("vtk/balls_{:06}.vtp", frame);
     io::write_vtp_points(out / balls_name, b.position_m, {{"radius_m", b.radius_m}},
-                         {{"velocity_m_s", b.velocity_m_s}, {"omega_rad_s", b.omega_rad_s},
+                         {{"velocity_m_s", b.velocity_m_s},
+                          {"omega_rad_s", b.omega_rad_s},
                           {"contact_force_N", contact_force}});
     // The mill surfaces, turned to the current angle, as one polydata.
     const Mat3 rot = dem::rotation_z(dem.wall_angle_rad());
@@ -273,7 +285,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     const auto& samples = meter.samples();
     for (; written_samples < samples.size(); ++written_samples) {
       const auto& smp = samples[written_samples];
-      torque_csv.write_row({smp.time_s, std::fmod(smp.angle_rad * kDegPerRad, 360.0), smp.torque_Nm});
+      torque_csv.write_row(
+          {smp.time_s, std::fmod(smp.angle_rad * kDegPerRad, 360.0), smp.torque_Nm});
     }
     if (!drive_started && t >= s.drive.start_time_s) {
       drive_started = true;
@@ -326,10 +339,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   const analysis::ChargeShapeResult cs = shape.result();
   const dem::EnergyBudget e_end = dem.energy();
   const double drive_work = e_end.drive_work_J - e_drive_start.drive_work_J;
-  const double balance_error =
-      drive_started && drive_work > 0.0 ? std::abs(residual(e_drive_start, e_end)) / drive_work
-                                        : std::numeric_limits<double>::quiet_NaN();
-  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double balance_error = drive_started && drive_work > 0.0
+                                   ? std::abs(residual(e_drive_start, e_end)) / drive_work
+                                   : std::numeric_limits<double>::quiet_NaN();
+  const double wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const int threads = thread_count();
 
   nlohmann::json j;
@@ -360,16 +374,19 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   j["shoulder_angle_deg"] = cs.shoulder_deg;
   j["charge_shape_valid"] = cs.valid;
   j["energy_balance_error"] = balance_error;
-  j["energy_J"] = {{"drive_work", drive_work},
-                   {"kinetic_change", e_end.kinetic_J - e_drive_start.kinetic_J},
-                   {"potential_change", e_end.potential_J - e_drive_start.potential_J},
-                   {"elastic_change", e_end.elastic_J - e_drive_start.elastic_J},
-                   {"dissipated_normal", e_end.dissipated_normal_J - e_drive_start.dissipated_normal_J},
-                   {"dissipated_tangential",
-                    e_end.dissipated_tangential_J - e_drive_start.dissipated_tangential_J},
-                   {"dissipated_rolling", e_end.dissipated_rolling_J - e_drive_start.dissipated_rolling_J}};
-  j["pair_contacts_mean"] = contact_samples > 0 ? pair_contacts_sum / static_cast<double>(contact_samples) : 0.0;
-  j["ball_steps_per_s"] = static_cast<double>(step) * static_cast<double>(info_.balls) / std::max(wall_time, 1e-9);
+  j["energy_J"] = {
+      {"drive_work", drive_work},
+      {"kinetic_change", e_end.kinetic_J - e_drive_start.kinetic_J},
+      {"potential_change", e_end.potential_J - e_drive_start.potential_J},
+      {"elastic_change", e_end.elastic_J - e_drive_start.elastic_J},
+      {"dissipated_normal", e_end.dissipated_normal_J - e_drive_start.dissipated_normal_J},
+      {"dissipated_tangential",
+       e_end.dissipated_tangential_J - e_drive_start.dissipated_tangential_J},
+      {"dissipated_rolling", e_end.dissipated_rolling_J - e_drive_start.dissipated_rolling_J}};
+  j["pair_contacts_mean"] =
+      contact_samples > 0 ? pair_contacts_sum / static_cast<double>(contact_samples) : 0.0;
+  j["ball_steps_per_s"] =
+      static_cast<double>(step) * static_cast<double>(info_.balls) / std::max(wall_time, 1e-9);
   j["neighbour_rebuilds"] = dem.neighbour_rebuilds();
   io::write_json_atomic(out / "summary.json", j);
   return j;

@@ -21,7 +21,7 @@ struct BuildInfo {
   double filling_fraction = 0.0;  // realised: N V_ball / ((1 − φ) V_drum)
   double critical_speed_rpm = 0.0;
   double speed_rpm = 0.0;
-  double contact_time_s = 0.0;    // shortest Hertz contact time at the reference speed
+  double contact_time_s = 0.0;  // shortest Hertz contact time at the reference speed
   double reference_speed_m_s = 0.0;
   double dt_s = 0.0;
   long long steps = 0;

@@ -2,8 +2,7 @@
 
 namespace millsim::spatial {
 
-ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
-                                       const Vec3& c) {
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0.0 && d2 <= 0.0) return {a, Feature::vertex, 0, 0};

@@ -12,8 +12,8 @@ constexpr long kMaxCells = 20'000'000;
 constexpr long kMaxRefs = 200'000'000;
 }  // namespace
 
-TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& meshes,
-                           double reach_m, double cell_m)
+TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& meshes, double reach_m,
+                           double cell_m)
     : cell_m_(cell_m) {
   if (!(cell_m > 0.0) || !(reach_m >= 0.0)) throw Error("triangle grid: bad cell size or reach");
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
@@ -40,8 +40,10 @@ TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& mes
     const Vec3 tlo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(reach_m);
     const Vec3 thi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(reach_m);
     for (int d = 0; d < 3; ++d) {
-      from[d] = std::clamp(static_cast<int>(std::floor((tlo[d] - lower_[d]) / cell_m_)), 0, dims_[d] - 1);
-      to[d] = std::clamp(static_cast<int>(std::floor((thi[d] - lower_[d]) / cell_m_)), 0, dims_[d] - 1);
+      from[d] =
+          std::clamp(static_cast<int>(std::floor((tlo[d] - lower_[d]) / cell_m_)), 0, dims_[d] - 1);
+      to[d] =
+          std::clamp(static_cast<int>(std::floor((thi[d] - lower_[d]) / cell_m_)), 0, dims_[d] - 1);
     }
   };
   std::vector<Index> count(static_cast<std::size_t>(total) + 1, 0);
@@ -86,7 +88,8 @@ TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& mes
 std::pair<std::size_t, std::size_t> TriangleGrid::candidate_range(const Vec3& p) const {
   const auto [first, last] = candidates(p);
   if (first == nullptr) return {0, 0};
-  return {static_cast<std::size_t>(first - refs_.data()), static_cast<std::size_t>(last - refs_.data())};
+  return {static_cast<std::size_t>(first - refs_.data()),
+          static_cast<std::size_t>(last - refs_.data())};
 }
 
 std::pair<const TriangleRef*, const TriangleRef*> TriangleGrid::candidates(const Vec3& p) const {

@@ -22,7 +22,8 @@ void expect_input_error(const std::string& toml, const std::vector<std::string>&
     FAIL() << "no error for:\n" << toml;
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << msg << " lacks " << f;
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << msg << " lacks " << f;
   }
 }
 
@@ -48,7 +49,9 @@ TEST(Config, UnknownKeyNamesKeyAndSuggests) {
                      {"mill.inner_diametre_m", "0.3", "did you mean mill.inner_diameter_m"});
 }
 
-TEST(Config, UnknownSection) { expect_input_error("[mil]\nlength_m = 0.3\n", {"mil", "known section"}); }
+TEST(Config, UnknownSection) {
+  expect_input_error("[mil]\nlength_m = 0.3\n", {"mil", "known section"});
+}
 
 TEST(Config, WrongType) {
   expect_input_error("[mill]\nlength_m = \"long\"\n", {"mill.length_m", "\"long\"", "a number"});
@@ -63,7 +66,8 @@ TEST(Config, OutOfRangeGivesRangeAndUnit) {
 }
 
 TEST(Config, BadChoice) {
-  expect_input_error("[contact]\nnormal_law = \"hooke\"\n", {"contact.normal_law", "hooke", "\"hertz\""});
+  expect_input_error("[contact]\nnormal_law = \"hooke\"\n",
+                     {"contact.normal_law", "hooke", "\"hertz\""});
 }
 
 TEST(Config, SyntaxErrorNamesLine) {
@@ -76,7 +80,8 @@ TEST(Config, LineNumberOfBadKey) {
 }
 
 TEST(Config, OverridesApplyAndAreValidated) {
-  const auto cfg = parse_config("", "case.toml", {"drive.speed_rpm=60", "mill.lifters.profile=trapezoidal"});
+  const auto cfg =
+      parse_config("", "case.toml", {"drive.speed_rpm=60", "mill.lifters.profile=trapezoidal"});
   EXPECT_DOUBLE_EQ(cfg.real("drive.speed_rpm"), 60.0);
   EXPECT_EQ(cfg.string("mill.lifters.profile"), "trapezoidal");
   expect_input_error("", {"drive.sped_rpm", "did you mean drive.speed_rpm"}, {"drive.sped_rpm=60"});
@@ -91,8 +96,9 @@ TEST(Scenario, InconsistentCombinationsAreErrors) {
   expect_input_error("[analysis]\nsettling_time_s = 0.1\n", {"analysis.settling_time_s", "ramp"});
   expect_input_error("[run]\nend_time_s = 1.0\n", {"analysis.settling_time_s", "run.end_time_s"});
   expect_input_error("[charge]\nsize_distribution = \"uniform\"\n", {"charge.diameter_min_m"});
-  expect_input_error("[charge]\nsize_distribution = \"list\"\nsizes_m = [0.02, 0.03]\ncounts = [10]\n",
-                     {"charge.counts", "one count per size"});
+  expect_input_error(
+      "[charge]\nsize_distribution = \"list\"\nsizes_m = [0.02, 0.03]\ncounts = [10]\n",
+      {"charge.counts", "one count per size"});
   expect_input_error("[contact]\nlinear_stiffness_N_m = 1e6\n", {"contact.linear_stiffness_N_m"});
   expect_input_error("[charge]\ndiameter_m = 0.5\n", {"charge.diameter_m", "0.5"});
 }
@@ -106,9 +112,11 @@ TEST(Scenario, SpeedFromFractionOfCritical) {
 
 TEST(Docs, InputReferenceIsUpToDate) {
   std::ifstream in(std::string(MILLSIM_SOURCE_DIR) + "/docs/input-reference.md");
-  ASSERT_TRUE(in) << "docs/input-reference.md missing: run `millsim keys > docs/input-reference.md`";
+  ASSERT_TRUE(in)
+      << "docs/input-reference.md missing: run `millsim keys > docs/input-reference.md`";
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(), millsim::config::scenario_schema().markdown())
-      << "docs/input-reference.md is stale: regenerate it with `millsim keys > docs/input-reference.md`";
+      << "docs/input-reference.md is stale: regenerate it with `millsim keys > "
+         "docs/input-reference.md`";
 }
