@@ -9,6 +9,7 @@
 #include "millsim/io/csv.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/io/torque_csv.hpp"
+#include "millsim/sim/summary_keys.hpp"
 
 namespace millsim::sim {
 
@@ -59,13 +60,7 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   nlohmann::json summary = fs::exists(run_dir / "summary.json")
                                ? io::read_json(run_dir / "summary.json")
                                : nlohmann::json::object();
-  summary["torque_mean_Nm"] = r.mean_torque_Nm;
-  summary["torque_std_Nm"] = r.torque_std_Nm;
-  summary["power_net_W"] = r.power_W;
-  summary["torque_valid"] = r.valid;
-  summary["revolutions_averaged"] = r.revolutions;
-  summary["averaging_window_s"] = {r.window_start_s, r.window_end_s};
-  summary["torque_samples"] = r.sample_count;
+  put_torque_result(summary, r);
   summary["postprocessed"] = {{"sample_rate_hz", settings.sample_rate_hz},
                               {"angle_bins", settings.angle_bins},
                               {"settling_time_s", settings.settling_time_s},

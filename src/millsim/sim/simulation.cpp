@@ -15,6 +15,7 @@
 #include "millsim/io/csv.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/io/torque_csv.hpp"
+#include "millsim/sim/summary_keys.hpp"
 #include "millsim/io/vtk.hpp"
 #include "millsim/sim/charge.hpp"
 
@@ -363,13 +364,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   j["speed_rpm"] = s.drive.speed_rpm;
   j["critical_speed_rpm"] = s.drive.critical_speed_rpm;
   j["fraction_of_critical"] = s.drive.speed_rpm / s.drive.critical_speed_rpm;
-  j["torque_mean_Nm"] = tr.mean_torque_Nm;
-  j["torque_std_Nm"] = tr.torque_std_Nm;
-  j["power_net_W"] = tr.power_W;
-  j["torque_valid"] = tr.valid;
-  j["revolutions_averaged"] = tr.revolutions;
-  j["averaging_window_s"] = {tr.window_start_s, tr.window_end_s};
-  j["torque_samples"] = tr.sample_count;
+  put_torque_result(j, tr);
   j["toe_angle_deg"] = cs.toe_deg;
   j["shoulder_angle_deg"] = cs.shoulder_deg;
   j["charge_shape_valid"] = cs.valid;
