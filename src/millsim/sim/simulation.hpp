@@ -58,6 +58,6 @@ class Simulation {
 };
 
 // Measured cost of one ball-step on one core of the reference machine, used for estimates.
-inline constexpr double kEstimatedSecondsPerBallStep = 2.5e-7;
+inline constexpr double kEstimatedSecondsPerBallStep = 3.2e-7;  // dry SALA mill, docs/performance.md
 
 }  // namespace millsim::sim
