@@ -1,0 +1,84 @@
+// The charge: ball counts from the filling fraction, size distributions, placement without overlap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "millsim/config/config.hpp"
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/sim/charge.hpp"
+#include "millsim/sim/scenario.hpp"
+
+using millsim::kPi;
+
+namespace {
+
+millsim::sim::Scenario scenario(const std::vector<std::string>& sets) {
+  return millsim::sim::build_scenario(millsim::config::parse_config("", "case.toml", sets));
+}
+
+// No two balls overlap and every ball lies inside the free radius and between the end walls.
+void expect_valid_placement(const millsim::sim::Scenario& s, const millsim::dem::Balls& b) {
+  const double r_free = s.mill_radius_m() - s.drum.lifters.height_m;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const auto& p = b.position_m[i];
+    EXPECT_LE(std::hypot(p.x(), p.y()) + b.radius_m[i], r_free);
+    EXPECT_GE(p.z() - b.radius_m[i], 0.0);
+    EXPECT_LE(p.z() + b.radius_m[i], s.drum.length_m);
+    for (std::size_t j = i + 1; j < b.size(); ++j)
+      ASSERT_GE((p - b.position_m[j]).norm(), b.radius_m[i] + b.radius_m[j]) << i << " " << j;
+  }
+}
+
+}  // namespace
+
+TEST(Charge, DefaultSalaChargeIs1367Balls) {
+  // N = J (1 − φ) π R² L / (π d³ / 6) = 0.3 · 0.6 · π · 0.15² · 0.45 / (π · 0.02³ / 6) = 1366.9.
+  const auto s = scenario({});
+  EXPECT_EQ(millsim::sim::ball_count_for_filling(s), 1367);
+  const auto d = millsim::sim::ball_diameters(s);
+  const auto balls = millsim::sim::place_charge(s, d);
+  ASSERT_EQ(balls.size(), 1367u);
+  // Mass: 1367 steel balls of 20 mm, 7800 kg/m³.
+  double mass = 0;
+  for (double m : balls.mass_kg) mass += m;
+  EXPECT_NEAR(mass, 1367 * 7800.0 * kPi / 6.0 * 0.02 * 0.02 * 0.02, 1e-9);
+  expect_valid_placement(s, balls);
+}
+
+TEST(Charge, ListDistributionGivesExactCounts) {
+  const auto s = scenario(
+      {"charge.size_distribution=list", "charge.sizes_m=[0.03, 0.015]", "charge.counts=[40, 120]"});
+  const auto d = millsim::sim::ball_diameters(s);
+  ASSERT_EQ(d.size(), 160u);
+  EXPECT_EQ(std::count(d.begin(), d.end(), 0.03), 40);
+  EXPECT_EQ(std::count(d.begin(), d.end(), 0.015), 120);
+  expect_valid_placement(s, millsim::sim::place_charge(s, d));
+}
+
+TEST(Charge, UniformDistributionFillsTheBedVolume) {
+  const auto s = scenario({"charge.size_distribution=uniform", "charge.diameter_min_m=0.015",
+                           "charge.diameter_max_m=0.025", "charge.filling_fraction=0.2"});
+  const auto d = millsim::sim::ball_diameters(s);
+  // N from E[d³] = (b⁴ − a⁴) / (4 (b − a)) of the uniform distribution.
+  const double a = 0.015, b = 0.025;
+  const double mean_d3 = (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a));
+  const double n = 0.2 * 0.6 * kPi * 0.15 * 0.15 * 0.45 / (kPi / 6.0 * mean_d3);
+  EXPECT_EQ(static_cast<double>(d.size()), std::round(n));
+  double sum = 0;
+  for (double x : d) {
+    EXPECT_GE(x, a);
+    EXPECT_LE(x, b);
+    sum += x;
+  }
+  // The sample mean of N uniform draws lies within 4 standard errors of (a + b)/2.
+  const double se = (b - a) / std::sqrt(12.0 * static_cast<double>(d.size()));
+  EXPECT_NEAR(sum / static_cast<double>(d.size()), 0.5 * (a + b), 4 * se);
+  expect_valid_placement(s, millsim::sim::place_charge(s, d));
+}
+
+TEST(Charge, TooManyBallsIsRefusedBeforeAllocating) {
+  const auto s =
+      scenario({"mill.inner_diameter_m=20", "mill.length_m=50", "charge.diameter_m=0.001"});
+  EXPECT_THROW(millsim::sim::ball_diameters(s), millsim::InputError);
+}
