@@ -27,6 +27,8 @@
 #   OMP_WAIT_POLICY: passed through; on a loaded machine PASSIVE avoids threads spinning at
 #   barriers while their partner waits for a core (see docs/performance.md).
 set -euo pipefail
+trap 'echo "compare.sh: stopped at line $LINENO (exit status $?)" >&2' ERR
+trap 'echo "compare.sh: interrupted" >&2; exit 130' INT TERM
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 HERE="$ROOT/bench/liggghts"
