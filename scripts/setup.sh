@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
+  zlib1g-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib
 )

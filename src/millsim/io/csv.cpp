@@ -1,6 +1,9 @@
 // CSV output with shortest round-trip numbers.
 #include "millsim/io/csv.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -79,6 +82,46 @@ CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string>
   if (std::fputs(header.c_str(), file_.get()) < 0) {
     throw Error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
+}
+
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns,
+                     Continue at)
+    : path_(path), columns_(std::move(columns)), rows_(at.rows) {
+  check_columns(path_, columns_);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path_, ec);
+  if (ec)
+    throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
+  if (size < at.bytes)
+    throw Error(fmt::format("cannot continue {}: it holds {} bytes, the checkpoint recorded {} "
+                            "(the file was truncated after the checkpoint)",
+                            path_.string(), size, at.bytes));
+  const std::string header = header_line(columns_);
+  {
+    std::ifstream in(path_, std::ios::binary);
+    std::string first(header.size(), '\0');
+    in.read(first.data(), static_cast<std::streamsize>(first.size()));
+    if (!in || first != header)
+      throw Error(fmt::format("cannot continue {}: its header is not '{}'", path_.string(),
+                              header.substr(0, header.size() - 1)));
+  }
+  std::filesystem::resize_file(path_, at.bytes, ec);
+  if (ec)
+    throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
+  file_.reset(std::fopen(path_.c_str(), "ab"));
+  if (!file_)
+    throw Error(fmt::format("cannot open {}: {}", path_.string(), std::strerror(errno)));
+}
+
+std::uintmax_t CsvWriter::sync() {
+  flush();
+  if (::fsync(fileno(file_.get())) != 0)
+    throw Error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fileno(file_.get()), &st) != 0)
+    throw Error(fmt::format("cannot tell the length of {}: {}", path_.string(),
+                            std::strerror(errno)));
+  return static_cast<std::uintmax_t>(st.st_size);
 }
 
 void CsvWriter::write_row(std::span<const double> values) {

@@ -31,11 +31,23 @@ class CsvWriter {
   // line breaks.
   CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns);
 
+  // Continues a file an earlier, interrupted run wrote (restart): keeps its first `bytes` bytes,
+  // which must start with the same header, drops what follows and appends from there. Throws
+  // millsim::Error when the file is missing, shorter than `bytes` or has another header.
+  struct Continue {
+    std::uintmax_t bytes = 0;
+    std::size_t rows = 0;  // rows in those bytes
+  };
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns, Continue at);
+
   void write_row(std::span<const double> values);
   void write_row(std::initializer_list<double> values) {
     write_row(std::span<const double>(values.begin(), values.size()));
   }
   void flush();
+  // Flushes, forces the rows onto the disk (fsync) and returns the file's length in bytes: the
+  // point a checkpoint records to continue from.
+  std::uintmax_t sync();
 
   const std::vector<std::string>& columns() const { return columns_; }
   std::size_t rows_written() const { return rows_; }
