@@ -7,12 +7,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "millsim/config/config.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
 #include "millsim/geometry/stl.hpp"
 #include "millsim/sim/postprocess.hpp"
+#include "millsim/sim/checkpoint.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
 
@@ -65,8 +67,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false;
 
+  std::string resume_dir;
   auto* run = app.add_subcommand("run", "Run a scenario and write its results into a run folder");
-  run->add_option("case", case_file, "Scenario file (TOML)")->required();
+  run->add_option("case", case_file, "Scenario file (TOML); not with --resume");
+  run->add_option("--resume", resume_dir,
+                  "Continue the run in this folder from its latest checkpoint (to its end time, "
+                  "or a later one given with --end-time)");
   run->add_option("--out", out_dir, "Run folder (default: output.directory, or runs/<case name>)");
   run->add_option("--threads", threads, "OpenMP threads (default: run.threads, or all cores)")
       ->check(CLI::Range(1, 1024));
@@ -127,12 +133,42 @@ int main(int argc, char** argv) {
       return millsim::kExitOk;
     }
     if (end_time > 0.0) sets.push_back(fmt::format("run.end_time_s={:.17g}", end_time));
-    const millsim::config::Config cfg = millsim::config::load_config(case_file, sets);
+    std::optional<millsim::sim::Checkpoint> checkpoint;
+    if (*run && !resume_dir.empty()) {
+      if (!case_file.empty())
+        throw millsim::InputError("case", case_file,
+                                  "no scenario file with --resume (the run folder's checkpoint "
+                                  "holds the scenario)");
+      if (!out_dir.empty())
+        throw millsim::InputError("--out", out_dir,
+                                  "no --out with --resume (the run continues in its own folder)");
+      checkpoint = millsim::sim::read_latest_checkpoint(resume_dir);
+      if (checkpoint->millsim_version != MILLSIM_VERSION)
+        std::cerr << "millsim: warning: the checkpoint was written by millsim "
+                  << checkpoint->millsim_version << ", this is " << MILLSIM_VERSION
+                  << ": the continued run may differ from an uninterrupted one\n";
+    } else if (case_file.empty()) {
+      throw millsim::InputError("case", "(none)", "a scenario file, or --resume DIR");
+    }
+    const millsim::config::Config cfg = checkpoint
+                                            ? millsim::sim::resume_config(*checkpoint, sets)
+                                            : millsim::config::load_config(case_file, sets);
     millsim::sim::Scenario scenario = millsim::sim::build_scenario(cfg);
     if (threads > 0) scenario.threads = threads;
     millsim::set_thread_count(scenario.threads);
     if (!out_dir.empty()) scenario.output.directory = out_dir;
+    if (checkpoint) scenario.output.directory = resume_dir;
     millsim::sim::Simulation sim(std::move(scenario));
+    if (checkpoint) {
+      if (checkpoint->time_s > sim.scenario().end_time_s + 0.5 * sim.info().dt_s)
+        throw millsim::InputError(
+            "run.end_time_s", fmt::format("{}", sim.scenario().end_time_s),
+            fmt::format("at least the checkpoint's time, {} s", checkpoint->time_s));
+      if (!quiet)
+        fmt::print(stderr, "resuming {} from its checkpoint at t = {:.6g} s (step {})\n",
+                   resume_dir, checkpoint->time_s, checkpoint->run.step);
+      sim.resume_from(std::move(*checkpoint));
+    }
     if (*info) {
       print_info(sim);
       return millsim::kExitOk;
@@ -149,12 +185,27 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    // A file-size limit (ulimit -f) then fails the write with EFBIG, reported like a full disk,
+    // instead of killing the process mid-write.
+    std::signal(SIGXFSZ, SIG_IGN);
     if (!quiet) print_info(sim);
     millsim::sim::RunOptions options;
     options.out_dir = sim.scenario().output.directory;
     options.progress = !quiet;
     options.stop_requested = &g_stop;
-    const auto summary = sim.run(options);
+    nlohmann::json summary;
+    try {
+      summary = sim.run(options);
+    } catch (const millsim::InstabilityError&) {
+      throw;
+    } catch (const millsim::Error& e) {
+      // A full disk or a vanished folder in the middle of a run: the last checkpoint is intact.
+      const auto latest = options.out_dir / millsim::sim::kCheckpointFile;
+      if (!std::filesystem::exists(latest)) throw;
+      throw millsim::Error(std::string(e.what()) + "; the run's last checkpoint " +
+                           latest.string() + " is intact: fix the cause and continue with "
+                           "`millsim run --resume " + options.out_dir.string() + "`");
+    }
     std::cout << summary.dump(2) << "\n";
     std::cout << "results in " << options.out_dir.string() << "\n";
     if (!summary.value("completed", false)) {

@@ -63,6 +63,10 @@ class ChargeShape {
   double bin_centre_deg(std::size_t i) const;
   int snapshots() const { return snapshots_; }
 
+  // Continues an accumulation saved from occupancy() and snapshots() (checkpoints). Throws
+  // millsim::Error when the histogram has another number of bins.
+  void restore(std::vector<double> occupancy, int snapshots);
+
  private:
   ChargeShapeSettings settings_;
   std::vector<double> occupancy_;

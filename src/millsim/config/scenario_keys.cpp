@@ -224,6 +224,17 @@ Schema build() {
                  "Interval between rows of energy.csv."));
   s.add(positive("output.progress_interval_s", "1.0", "s", 1e6,
                  "Wall-clock interval between progress lines."));
+
+  // Checkpoints (docs/restart.md).
+  s.add(real("checkpoint.interval_s", "0", "s", 0.0, 1e6,
+             "Simulated time between checkpoints (checkpoint.bin in the run folder); 0 writes "
+             "none by simulated time."));
+  s.add(real("checkpoint.wall_interval_s", "600", "s", 0.0, 1e7,
+             "Wall-clock time between checkpoints; 0 writes none by wall-clock time. Checkpoints "
+             "only read the state: they do not change the results."));
+  s.add(boolean("checkpoint.at_end", "true",
+                "Write a checkpoint when the run ends or is interrupted (SIGINT, SIGTERM), so it can "
+                "be resumed or continued to a later end time with `millsim run --resume DIR`."));
   return s;
 }
 

@@ -160,6 +160,7 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
   double f_normal = f_elastic + eta_n * delta_rate;
   if (f_normal < 0.0) f_normal = 0.0;  // no attraction
   out.normal_force_N = f_normal;
+  out.normal_stiffness_N_m = k_n;
   out.dissipated_normal_J = (f_normal - f_elastic) * delta_rate * dt_s;
 
   // Tangential part: incremental spring with Coulomb limit (Cundall & Strack 1979).

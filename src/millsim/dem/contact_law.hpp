@@ -92,6 +92,7 @@ struct ContactResult {
   Vec3 rolling_torque_Nm = Vec3::Zero();
   ContactWork work;
   double normal_force_N = 0.0;    // magnitude of the normal part, ≥ 0
+  double normal_stiffness_N_m = 0.0;  // k_n = dF_e/dδ at this overlap (for the stability check)
   double elastic_energy_J = 0.0;  // normal + tangential + rolling springs, end of step
   // The same dissipation booked with the velocities passed in (those at the force evaluation):
   // first-order accurate in Δt; DemSystem books contact_dissipation() after the final kick.

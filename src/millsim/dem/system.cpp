@@ -74,6 +74,7 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   dissipated_tangential_.assign(n, 0.0);
   dissipated_rolling_.assign(n, 0.0);
   overlap_ratio_.assign(n, 0.0);
+  contact_omega2_.assign(n, 0.0);
 }
 
 void DemSystem::set_wall_motion(double angle_rad, double omega_rad_s) {
@@ -209,6 +210,7 @@ void DemSystem::pair_forces(std::size_t i) {
       pair_work_[k] = r.work;
       pair_arm_[k] = {ai, aj};
       overlap_ratio_[i] = std::max(overlap_ratio_[i], overlap / std::min(ri, rj));
+      contact_omega2_[i] = std::max(contact_omega2_[i], r.normal_stiffness_N_m / kin.m_eff_kg);
     }
   }
 }
@@ -373,6 +375,7 @@ void DemSystem::wall_forces(std::size_t b) {
     slot.work = r.work;
     slot.point_lab = p;
     overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
+    contact_omega2_[b] = std::max(contact_omega2_[b], r.normal_stiffness_N_m / kin.m_eff_kg);
   }
   wall_slot_count_[wall_buffer_][b] = static_cast<std::uint8_t>(new_count);
   // Contacts that ended take their spring energy with them: book it as dissipated.
@@ -388,6 +391,7 @@ void DemSystem::compute_forces(bool final_kick) {
   wall_buffer_ ^= 1;
   parallel_for(n, [&](std::size_t b) {
     overlap_ratio_[b] = 0.0;
+    contact_omega2_[b] = 0.0;
     pair_forces(b);
     wall_forces(b);
   });
@@ -440,20 +444,71 @@ void DemSystem::compute_forces(bool final_kick) {
 
 void DemSystem::check_state() const {
   const std::size_t n = balls_.size();
+  const double t = static_cast<double>(steps_) * settings_.dt_s;
+  // Each kind of failure is looked for over all balls before the next, so the message names the
+  // most basic one: a non-finite state, a ball outside the mill, a step beyond the stability
+  // limit, an overlap beyond the safe fraction.
+  for (std::size_t b = 0; b < n; ++b) {
+    const Vec3& x = balls_.position_m[b];
+    const Vec3& v = balls_.velocity_m_s[b];
+    const Vec3& w = balls_.omega_rad_s[b];
+    const Vec3& f = balls_.force_N[b];
+    const Vec3& m = balls_.torque_Nm[b];
+    const char* what = !x.allFinite()   ? "position"
+                       : !v.allFinite() ? "velocity"
+                       : !w.allFinite() ? "angular velocity"
+                       : !f.allFinite() ? "force"
+                       : !m.allFinite() ? "torque"
+                                        : nullptr;
+    if (what)
+      throw InstabilityError(fmt::format(
+          "non-finite value: ball {} has a non-finite {} at t = {:.6g} s (step {}): the "
+          "integration became unstable; reduce the time step (contact.dt_fraction or "
+          "contact.dt_s)",
+          b, what, t, steps_));
+  }
+  if (settings_.containment_radius_m > 0.0) {
+    for (std::size_t b = 0; b < n; ++b) {
+      const Vec3& x = balls_.position_m[b];
+      const double r = balls_.radius_m[b];
+      const double rho = std::hypot(x.x(), x.y());
+      const bool through_shell = rho > settings_.containment_radius_m + r;
+      const bool through_end = x.z() < settings_.containment_z_min_m - r ||
+                               x.z() > settings_.containment_z_max_m + r;
+      if (through_shell || through_end)
+        throw InstabilityError(fmt::format(
+            "ball left the mill: ball {} passed through {} at t = {:.6g} s (step {}), centre at "
+            "({:.4g}, {:.4g}, {:.4g}) m, {:.4g} m from the axis (the walls reach {:.4g} m, z in "
+            "[{:.4g}, {:.4g}] m): the liner surface has a gap (check mill.liner_stl), or the "
+            "impact was too fast for the contact stiffness and time step (reduce "
+            "contact.dt_fraction)",
+            b, through_shell ? "the shell" : "an end wall", t, steps_, x.x(), x.y(), x.z(), rho,
+            settings_.containment_radius_m, settings_.containment_z_min_m,
+            settings_.containment_z_max_m));
+    }
+  }
+  const double dt = settings_.dt_s;
+  const double limit = settings_.stability_fraction * 2.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!(dt * dt * contact_omega2_[b] <= limit * limit)) {
+      const double omega = std::sqrt(contact_omega2_[b]);
+      throw InstabilityError(fmt::format(
+          "time step beyond the stability limit: at t = {:.6g} s (step {}) a contact of ball {} "
+          "has the stiffness k_n/m* = ({:.4g} rad/s)^2, so velocity Verlet needs dt < 2/omega = "
+          "{:.4g} s and the run stops above {} of that ({:.4g} s); dt is {:.4g} s. The impacts are "
+          "harder than the time step was chosen for: raise contact.reference_speed_m_s to the "
+          "fastest impact speed, or reduce contact.dt_fraction (or contact.dt_s)",
+          t, steps_, b, omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
+    }
+  }
   for (std::size_t b = 0; b < n; ++b) {
     if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction)) {
       throw InstabilityError(fmt::format(
-          "ball {} overlaps a neighbour or wall by {:.3g} of its radius at step {} (limit {}): "
-          "the contacts are too soft for the impact speeds or the time step is too large; "
-          "reduce contact.dt_fraction or raise the stiffness",
-          b, overlap_ratio_[b], steps_, settings_.max_overlap_fraction));
-    }
-    const Vec3& f = balls_.force_N[b];
-    if (!std::isfinite(f[0] + f[1] + f[2])) {
-      throw InstabilityError(fmt::format(
-          "ball {} has a non-finite force at step {}: the integration became unstable; reduce "
-          "the time step (contact.dt_fraction)",
-          b, steps_));
+          "overlap beyond the safe fraction: ball {} overlaps a neighbour or wall by {:.3g} of its "
+          "radius at t = {:.6g} s (step {}; limit contact.max_overlap_fraction = {}): the contacts "
+          "are too soft for the impact speeds or the time step is too large; raise the stiffness "
+          "(youngs_modulus_Pa, contact.linear_stiffness_N_m) or reduce contact.dt_fraction",
+          b, overlap_ratio_[b], t, steps_, settings_.max_overlap_fraction));
     }
   }
 }
@@ -472,10 +527,13 @@ void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
   set_wall_motion(wall_angle_rad, wall_omega_rad_s);
 
   double max_disp2 = 0.0;
+  bool finite = true;
   for (std::size_t b = 0; b < n; ++b) {
     const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
-    if (!(d2 <= max_disp2)) max_disp2 = d2;  // NaN propagates and triggers a rebuild check
+    if (!(d2 <= max_disp2)) max_disp2 = d2;
+    finite = finite && std::isfinite(d2);
   }
+  if (!finite) check_state();  // names the ball and the value before the grid sees it
   const double half_skin = 0.5 * settings_.skin_m;
   if (!(max_disp2 < half_skin * half_skin)) rebuild_neighbours();
   compute_forces(/*final_kick=*/true);
@@ -532,6 +590,140 @@ EnergyBudget DemSystem::energy() const {
   for (double v : pair_elastic_) e.elastic_J += v;
   e.drive_work_J = drive_work_J_;
   return e;
+}
+
+}  // namespace millsim::dem
+
+namespace millsim::dem {
+
+DemState DemSystem::state() const {
+  DemState s;
+  s.balls = balls_;
+  s.wall_angle_rad = wall_angle_rad_;
+  s.wall_omega_rad_s = wall_omega_rad_s_;
+  s.steps = steps_;
+  s.rebuilds = rebuilds_;
+  s.drive_torque_Nm = drive_torque_Nm_;
+  s.drive_work_J = drive_work_J_;
+  s.pair_contacts = pair_contacts_;
+  s.wall_contacts = wall_contacts_;
+  s.start = start_;
+  s.partner = partner_;
+  s.pair_history = pair_history_;
+  s.position_at_build = position_at_build_;
+  s.pair_force = pair_force_;
+  s.pair_torque_i = pair_torque_i_;
+  s.pair_torque_j = pair_torque_j_;
+  s.pair_elastic = pair_elastic_;
+  s.pair_active = pair_active_;
+  s.pair_work = pair_work_;
+  s.pair_arm = pair_arm_;
+  const std::size_t n = balls_.size();
+  s.wall_slots.reserve(n * kMaxWallContacts);
+  for (std::size_t b = 0; b < n; ++b)
+    for (const WallSlot& slot : wall_slots_[wall_buffer_][b]) s.wall_slots.push_back(slot);
+  s.wall_slot_count = wall_slot_count_[wall_buffer_];
+  s.wall_force = wall_force_;
+  s.wall_torque = wall_torque_;
+  s.wall_drive_torque = wall_drive_torque_;
+  s.wall_power = wall_power_;
+  s.wall_elastic = wall_elastic_;
+  s.wall_surface_torque = wall_surface_torque_;
+  s.wall_surface_force = wall_surface_force_;
+  s.wall_loads = wall_loads_;
+  s.dissipated_normal = dissipated_normal_;
+  s.dissipated_tangential = dissipated_tangential_;
+  s.dissipated_rolling = dissipated_rolling_;
+  s.overlap_ratio = overlap_ratio_;
+  return s;
+}
+
+void DemSystem::restore(DemState s) {
+  const std::size_t n = balls_.size();
+  const std::size_t n_surf = walls_.size();
+  auto mismatch = [](const std::string& what) {
+    throw Error("the checkpoint does not belong to this scenario: " + what);
+  };
+  if (s.balls.size() != n)
+    mismatch(fmt::format("it holds {} balls, the scenario builds {}", s.balls.size(), n));
+  for (std::size_t b = 0; b < n; ++b)
+    if (s.balls.radius_m[b] != balls_.radius_m[b] || s.balls.mass_kg[b] != balls_.mass_kg[b])
+      mismatch(fmt::format("ball {} has another radius or mass", b));
+  const std::size_t pairs = s.partner.size();
+  const bool sizes_ok =
+      s.balls.velocity_m_s.size() == n && s.balls.omega_rad_s.size() == n &&
+      s.balls.force_N.size() == n && s.balls.torque_Nm.size() == n &&
+      s.balls.inertia_kg_m2.size() == n && s.start.size() == n + 1 &&
+      static_cast<std::size_t>(s.start.back()) == pairs && s.pair_history.size() == pairs &&
+      s.position_at_build.size() == n && s.pair_force.size() == pairs &&
+      s.pair_torque_i.size() == pairs && s.pair_torque_j.size() == pairs &&
+      s.pair_elastic.size() == pairs && s.pair_active.size() == pairs &&
+      s.pair_work.size() == pairs && s.pair_arm.size() == pairs &&
+      s.wall_slots.size() == n * kMaxWallContacts && s.wall_slot_count.size() == n &&
+      s.wall_force.size() == n && s.wall_torque.size() == n && s.wall_drive_torque.size() == n &&
+      s.wall_power.size() == n && s.wall_elastic.size() == n &&
+      s.wall_surface_torque.size() == n * n_surf && s.wall_surface_force.size() == n * n_surf &&
+      s.wall_loads.size() == n_surf && s.dissipated_normal.size() == n &&
+      s.dissipated_tangential.size() == n && s.dissipated_rolling.size() == n &&
+      s.overlap_ratio.size() == n;
+  if (!sizes_ok) mismatch("its arrays do not match the ball, pair and wall counts");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.start[i] > s.start[i + 1]) mismatch("its neighbour list is not ordered");
+    for (Index k = s.start[i]; k < s.start[i + 1]; ++k)
+      if (s.partner[k] <= static_cast<Index>(i) || static_cast<std::size_t>(s.partner[k]) >= n)
+        mismatch("its neighbour list names a ball that does not exist");
+    if (s.wall_slot_count[i] > kMaxWallContacts) mismatch("a ball has too many wall contacts");
+    for (int c = 0; c < s.wall_slot_count[i]; ++c) {
+      const Index surf = s.wall_slots[i * kMaxWallContacts + c].surface;
+      if (surf < 0 || static_cast<std::size_t>(surf) >= n_surf)
+        mismatch("a wall contact names a surface that does not exist");
+    }
+  }
+
+  balls_ = std::move(s.balls);
+  set_wall_motion(s.wall_angle_rad, s.wall_omega_rad_s);
+  steps_ = s.steps;
+  rebuilds_ = s.rebuilds;
+  drive_torque_Nm_ = s.drive_torque_Nm;
+  drive_work_J_ = s.drive_work_J;
+  pair_contacts_ = s.pair_contacts;
+  wall_contacts_ = s.wall_contacts;
+  start_ = std::move(s.start);
+  partner_ = std::move(s.partner);
+  pair_history_ = std::move(s.pair_history);
+  position_at_build_ = std::move(s.position_at_build);
+  pair_force_ = std::move(s.pair_force);
+  pair_torque_i_ = std::move(s.pair_torque_i);
+  pair_torque_j_ = std::move(s.pair_torque_j);
+  pair_elastic_ = std::move(s.pair_elastic);
+  pair_active_ = std::move(s.pair_active);
+  pair_work_ = std::move(s.pair_work);
+  pair_arm_ = std::move(s.pair_arm);
+  // Reverse index, as rebuild_neighbours() makes it.
+  reverse_start_.assign(n + 1, 0);
+  for (Index j : partner_) ++reverse_start_[j + 1];
+  for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
+  reverse_pair_.resize(partner_.size());
+  std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
+  // The wall contacts go into the current buffer; the next evaluation reads them as last step's.
+  for (std::size_t b = 0; b < n; ++b)
+    for (int c = 0; c < kMaxWallContacts; ++c)
+      wall_slots_[wall_buffer_][b][c] = s.wall_slots[b * kMaxWallContacts + c];
+  wall_slot_count_[wall_buffer_] = std::move(s.wall_slot_count);
+  wall_force_ = std::move(s.wall_force);
+  wall_torque_ = std::move(s.wall_torque);
+  wall_drive_torque_ = std::move(s.wall_drive_torque);
+  wall_power_ = std::move(s.wall_power);
+  wall_elastic_ = std::move(s.wall_elastic);
+  wall_surface_torque_ = std::move(s.wall_surface_torque);
+  wall_surface_force_ = std::move(s.wall_surface_force);
+  wall_loads_ = std::move(s.wall_loads);
+  dissipated_normal_ = std::move(s.dissipated_normal);
+  dissipated_tangential_ = std::move(s.dissipated_tangential);
+  dissipated_rolling_ = std::move(s.dissipated_rolling);
+  overlap_ratio_ = std::move(s.overlap_ratio);
 }
 
 }  // namespace millsim::dem

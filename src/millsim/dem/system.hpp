@@ -4,6 +4,8 @@
 // number of threads.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,13 @@ struct DemSettings {
   // contact (a faceted smooth wall); larger differences are real corners with two contacts.
   double wall_merge_angle_deg = 10.0;
   double max_overlap_fraction = 0.1;  // overlap / radius beyond which the run stops
+  // The space the walls enclose, as a cylinder about the z axis: a ball whose centre lies more
+  // than its radius outside it has passed through a wall and stops the run. Radius 0: no check.
+  double containment_radius_m = 0.0;
+  double containment_z_min_m = 0.0, containment_z_max_m = 0.0;
+  // Velocity Verlet is stable for a spring of angular frequency ω while Δt·ω < 2; the run stops
+  // when the stiffest contact (k_n/m* at its current overlap) passes this fraction of that limit.
+  double stability_fraction = 0.8;
 };
 
 // Load the balls put on one wall surface during the last force evaluation (lab frame).
@@ -41,6 +50,45 @@ struct EnergyBudget {
   double dissipated_normal_J = 0.0;
   double dissipated_tangential_J = 0.0;
   double dissipated_rolling_J = 0.0;
+};
+
+// One contact of a ball with a wall surface, as kept from one step to the next.
+struct WallSlot {
+  Index surface = -1;
+  Vec3 point_body = Vec3::Zero();
+  ContactHistory history;
+  ContactWork work;               // of the last evaluation, booked after the final kick
+  Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
+};
+
+// Everything a DemSystem carries from one step to the next, as plain values: what a checkpoint
+// stores. Restoring it continues the run bit for bit (the neighbour list and every per-contact
+// result of the last evaluation are part of it, so the next step sums the same terms in the same
+// order).
+struct DemState {
+  Balls balls;
+  double wall_angle_rad = 0.0, wall_omega_rad_s = 0.0;
+  long long steps = 0, rebuilds = 0;
+  double drive_torque_Nm = 0.0, drive_work_J = 0.0;
+  std::uint64_t pair_contacts = 0, wall_contacts = 0;
+  // Verlet list (CSR) with its histories and the per-pair results of the last evaluation.
+  std::vector<Index> start, partner;
+  std::vector<ContactHistory> pair_history;
+  std::vector<Vec3> position_at_build;
+  std::vector<Vec3> pair_force, pair_torque_i, pair_torque_j;
+  std::vector<double> pair_elastic;
+  std::vector<std::uint8_t> pair_active;
+  std::vector<ContactWork> pair_work;
+  std::vector<std::array<double, 2>> pair_arm;
+  // Wall contacts of the last evaluation: ball-major, kMaxWallContacts slots per ball.
+  std::vector<WallSlot> wall_slots;
+  std::vector<std::uint8_t> wall_slot_count;
+  std::vector<Vec3> wall_force, wall_torque;
+  std::vector<double> wall_drive_torque, wall_power, wall_elastic, wall_surface_torque;
+  std::vector<Vec3> wall_surface_force;
+  std::vector<WallLoad> wall_loads;
+  std::vector<double> dissipated_normal, dissipated_tangential, dissipated_rolling;
+  std::vector<double> overlap_ratio;
 };
 
 class DemSystem {
@@ -71,20 +119,18 @@ class DemSystem {
   double wall_omega_rad_s() const { return wall_omega_rad_s_; }
 
   EnergyBudget energy() const;
+
+  // The complete state (checkpoints), and its restoration into a system built from the same
+  // scenario; restore() throws millsim::Error when the state does not fit this system (ball count,
+  // radii, walls).
+  DemState state() const;
+  void restore(DemState state);
   std::size_t pair_contacts() const { return pair_contacts_; }
   std::size_t wall_contacts() const { return wall_contacts_; }
   std::size_t neighbour_pairs() const { return partner_.size(); }
   long long neighbour_rebuilds() const { return rebuilds_; }
 
  private:
-  struct WallSlot {
-    Index surface = -1;
-    Vec3 point_body = Vec3::Zero();
-    ContactHistory history;
-    ContactWork work;               // of the last evaluation, booked after the final kick
-    Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
-  };
-
   void rebuild_neighbours();
   void compute_forces(bool final_kick);
   void pair_forces(std::size_t ball);
@@ -133,6 +179,7 @@ class DemSystem {
   // Running per-ball energy ledgers (summed only when asked, in a fixed order).
   std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
   std::vector<double> overlap_ratio_;  // worst overlap / radius of the last evaluation
+  std::vector<double> contact_omega2_;  // largest k_n/m* of the ball's contacts, last evaluation
   double drive_torque_Nm_ = 0.0;
   double drive_work_J_ = 0.0;
   std::vector<WallLoad> wall_loads_;

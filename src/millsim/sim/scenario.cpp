@@ -196,6 +196,9 @@ Scenario build_scenario(const config::Config& c) {
   s.output.torque_full_rate = c.boolean("output.torque_full_rate");
   s.output.energy_interval_s = c.real("output.energy_interval_s");
   s.output.progress_interval_s = c.real("output.progress_interval_s");
+  s.checkpoint.interval_s = c.real("checkpoint.interval_s");
+  s.checkpoint.wall_interval_s = c.real("checkpoint.wall_interval_s");
+  s.checkpoint.at_end = c.boolean("checkpoint.at_end");
   return s;
 }
 

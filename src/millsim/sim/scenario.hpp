@@ -44,6 +44,12 @@ struct OutputSpec {
   double progress_interval_s = 1.0;
 };
 
+struct CheckpointSpec {
+  double interval_s = 0.0;         // simulated time between checkpoints; 0: none
+  double wall_interval_s = 600.0;  // wall-clock time between checkpoints; 0: none
+  bool at_end = true;              // at the end of the run and on interruption
+};
+
 struct Scenario {
   std::string name;              // file stem
   std::filesystem::path source;  // the scenario file
@@ -73,6 +79,7 @@ struct Scenario {
   analysis::TorqueMeterSettings torque;
   double charge_shape_interval_s = 0.02;
   OutputSpec output;
+  CheckpointSpec checkpoint;
 
   double mill_radius_m() const { return 0.5 * drum.inner_diameter_m; }
   double omega_rad_s() const;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "millsim/analysis/charge_shape.hpp"
 #include "millsim/analysis/torque_meter.hpp"
@@ -13,6 +14,7 @@
 #include "millsim/core/parallel.hpp"
 #include "millsim/geometry/stl.hpp"
 #include "millsim/io/csv.hpp"
+#include "millsim/io/files.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/io/torque_csv.hpp"
 #include "millsim/sim/summary_keys.hpp"
@@ -110,13 +112,22 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   settings.wall_merge_angle_deg = s.wall_merge_angle_deg;
   settings.max_overlap_fraction = s.max_overlap_fraction;
   Vec3 lo(-R, -R, 0.0), hi(R, R, s.drum.length_m);
+  double wall_radius = 0.0;
+  double wall_z_min = std::numeric_limits<double>::infinity(), wall_z_max = -wall_z_min;
   for (const auto& w : walls)
     for (const Vec3& p : w.nodes_m) {
       // The domain must hold the mill at any rotation: use the radius in the cross-section.
       const double r = std::hypot(p.x(), p.y());
       lo = lo.cwiseMin(Vec3(-r, -r, p.z()));
       hi = hi.cwiseMax(Vec3(r, r, p.z()));
+      wall_radius = std::max(wall_radius, r);
+      wall_z_min = std::min(wall_z_min, p.z());
+      wall_z_max = std::max(wall_z_max, p.z());
     }
+  // Every ball starts inside the walls: one outside them later has passed through a wall.
+  settings.containment_radius_m = wall_radius;
+  settings.containment_z_min_m = wall_z_min;
+  settings.containment_z_max_m = wall_z_max;
   const double margin =
       0.05 * (hi - lo).maxCoeff() + *std::max_element(diameters.begin(), diameters.end());
   settings.domain_lower_m = lo - Vec3::Constant(margin);
@@ -152,6 +163,10 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
 
 Simulation::~Simulation() = default;
 
+void Simulation::resume_from(Checkpoint checkpoint) {
+  resume_ = std::move(checkpoint);
+}
+
 nlohmann::json Simulation::run(const RunOptions& options) {
   namespace fs = std::filesystem;
   const Scenario& s = scenario_;
@@ -167,18 +182,16 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       throw Error("the output folder " + out.string() + " is not writable");
     fs::remove(out / ".write_test", ec);
   }
-  // A stale summary from an earlier run must not pass for this run's result.
+  // A stale summary from an earlier run must not pass for this run's result, nor its checkpoints
+  // for this run's.
   fs::remove(out / "summary.json", ec);
-  {
-    std::FILE* f = std::fopen((out / "scenario.toml").string().c_str(), "w");
-    if (!f) throw Error("cannot write " + (out / "scenario.toml").string());
-    std::fputs(
-        ("# Every key of the run's scenario, defaults included (" + s.source.string() + ")\n")
-            .c_str(),
-        f);
-    std::fputs(s.canonical_text.c_str(), f);
-    std::fclose(f);
+  if (!resume_) {
+    fs::remove(out / kCheckpointFile, ec);
+    fs::remove(out / kPreviousCheckpointFile, ec);
   }
+  io::write_file_atomic(out / "scenario.toml",
+                        "# Every key of the run's scenario, defaults included (" +
+                            s.source.string() + ")\n" + s.canonical_text);
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double dt = dem.dt_s();
@@ -190,23 +203,44 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   shape_settings.rotation_sign = drive_.omega_rad_s >= 0 ? 1 : -1;
   analysis::ChargeShape shape(shape_settings);
 
-  io::CsvWriter torque_csv(out / "torque.csv", {"time_s", "angle_deg", "torque_Nm"});
-  std::unique_ptr<io::CsvWriter> full_csv;
-  if (s.output.torque_full_rate)
-    full_csv = std::make_unique<io::CsvWriter>(
-        out / "torque_full.csv", std::vector<std::string>{"time_s", "angle_deg", "torque_Nm"});
-  io::CsvWriter energy_csv(
-      out / "energy.csv",
-      {"time_s", "drive_work_J", "kinetic_J", "potential_J", "elastic_J", "dissipated_normal_J",
-       "dissipated_tangential_J", "dissipated_rolling_J", "balance_residual_J"});
-  io::PvdSeries series(out / "series.pvd");
+  // Everything the loop carries that is not in a system: saved in checkpoints.
+  const bool resuming = resume_.has_value();
+  RunState rs;
+  if (resuming) {
+    Checkpoint& c = *resume_;
+    if (c.dem.steps != c.run.step)
+      throw Error(fmt::format("the checkpoint is inconsistent: DEM step {} against run step {}",
+                              c.dem.steps, c.run.step));
+    rs = std::move(c.run);
+    dem.restore(std::move(c.dem));
+    meter.restore(std::move(c.torque));
+    shape.restore(std::move(c.shape_occupancy), c.shape_snapshots);
+    ++rs.restarts;
+    resume_.reset();
+  }
 
-  dem.set_wall_motion(0.0, 0.0);
-  dem.initialise();
-  meter.start(0.0, 0.0);
-  const dem::EnergyBudget e0 = dem.energy();
-  dem::EnergyBudget e_drive_start = e0;
-  bool drive_started = s.drive.start_time_s <= 0.0;
+  const std::vector<std::string> torque_columns = {"time_s", "angle_deg", "torque_Nm"};
+  const std::vector<std::string> energy_columns = {
+      "time_s",           "drive_work_J",        "kinetic_J",
+      "potential_J",      "elastic_J",           "dissipated_normal_J",
+      "dissipated_tangential_J", "dissipated_rolling_J", "balance_residual_J"};
+  auto open_csv = [&](const char* name, const std::vector<std::string>& columns,
+                      const FileMark& mark) {
+    return resuming ? std::make_unique<io::CsvWriter>(
+                          out / name, columns, io::CsvWriter::Continue{mark.bytes, mark.rows})
+                    : std::make_unique<io::CsvWriter>(out / name, columns);
+  };
+  auto torque_csv = open_csv("torque.csv", torque_columns, rs.torque_csv);
+  std::unique_ptr<io::CsvWriter> full_csv;
+  if (s.output.torque_full_rate) {
+    if (resuming && rs.torque_full_csv.bytes == 0)
+      throw InputError("output.torque_full_rate", "true",
+                       "false when resuming a run that did not write torque_full.csv");
+    full_csv = open_csv("torque_full.csv", torque_columns, rs.torque_full_csv);
+  }
+  auto energy_csv = open_csv("energy.csv", energy_columns, rs.energy_csv);
+  io::PvdSeries series(out / "series.pvd", rs.series);
+  if (resuming) series.write();  // forget frames written after the checkpoint
 
   auto residual = [&](const dem::EnergyBudget& a, const dem::EnergyBudget& b) {
     const double supplied = b.drive_work_J - a.drive_work_J;
@@ -219,17 +253,16 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
   auto write_energy = [&](double t) {
     const dem::EnergyBudget e = dem.energy();
-    energy_csv.write_row({t, e.drive_work_J, e.kinetic_J, e.potential_J - e0.potential_J,
-                          e.elastic_J, e.dissipated_normal_J, e.dissipated_tangential_J,
-                          e.dissipated_rolling_J, residual(e0, e)});
+    energy_csv->write_row({t, e.drive_work_J, e.kinetic_J, e.potential_J - rs.e0.potential_J,
+                           e.elastic_J, e.dissipated_normal_J, e.dissipated_tangential_J,
+                           e.dissipated_rolling_J, residual(rs.e0, e)});
   };
-  int frame = 0;
   auto write_frame = [&](double t) {
     const dem::Balls& b = dem.balls();
     std::vector<Vec3> contact_force(b.size());
     for (std::size_t i = 0; i < b.size(); ++i)
       contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);
-    const std::string balls_name = fmt::format("vtk/balls_{:06}.vtp", frame);
+    const std::string balls_name = fmt::format("vtk/balls_{:06}.vtp", rs.frame);
     io::write_vtp_points(out / balls_name, b.position_m, {{"radius_m", b.radius_m}},
                          {{"velocity_m_s", b.velocity_m_s},
                           {"omega_rad_s", b.omega_rad_s},
@@ -248,103 +281,149 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       }
       for (const auto& t3 : m.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
     }
-    const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", frame);
+    const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", rs.frame);
     io::write_vtp_surface(out / mill_name, nodes, tris, {{"surface_id", part}});
     series.add(t, balls_name, "balls");
     series.add(t, mill_name, "mill");
-    ++frame;
+    ++rs.frame;
+  };
+  auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  auto last_checkpoint = wall_start;
+  auto write_checkpoint_now = [&](double t) {
+    RunState saved = rs;
+    saved.torque_csv = {torque_csv->sync(), torque_csv->rows_written()};
+    if (full_csv) saved.torque_full_csv = {full_csv->sync(), full_csv->rows_written()};
+    saved.energy_csv = {energy_csv->sync(), energy_csv->rows_written()};
+    saved.series = series.entries();
+    saved.wall_time_s = rs.wall_time_s + elapsed_s();
+    saved.restarts = rs.restarts;
+    Checkpoint c;
+    c.millsim_version = MILLSIM_VERSION;
+    c.scenario_source = s.source;
+    c.scenario_text = s.canonical_text;
+    c.time_s = t;
+    c.run = std::move(saved);
+    c.dem = dem.state();
+    c.torque = meter.state();
+    c.shape_occupancy = shape.occupancy();
+    c.shape_snapshots = shape.snapshots();
+    write_checkpoint(out, c);
+    last_checkpoint = std::chrono::steady_clock::now();
   };
 
-  double next_energy = 0.0, next_frame = 0.0, next_shape = s.torque.settling_time_s;
-  if (s.output.vtk_interval_s > 0) {
-    write_frame(0.0);
-    next_frame = s.output.vtk_interval_s;
+  if (!resuming) {
+    dem.set_wall_motion(0.0, 0.0);
+    dem.initialise();
+    meter.start(0.0, 0.0);
+    rs.e0 = dem.energy();
+    rs.e_drive_start = rs.e0;
+    rs.drive_started = s.drive.start_time_s <= 0.0;
+    rs.next_shape_s = s.torque.settling_time_s;
+    if (s.output.vtk_interval_s > 0) {
+      write_frame(0.0);
+      rs.next_frame_s = s.output.vtk_interval_s;
+    }
+    write_energy(0.0);
+    rs.next_energy_s = s.output.energy_interval_s;
+    rs.next_checkpoint_s = s.checkpoint.interval_s;
   }
-  write_energy(0.0);
-  next_energy = s.output.energy_interval_s;
+  if (s.checkpoint.interval_s > 0.0 && rs.next_checkpoint_s <= 0.0)
+    rs.next_checkpoint_s = static_cast<double>(rs.step) * dt + s.checkpoint.interval_s;
 
-  std::size_t written_samples = 0;
-  double pair_contacts_sum = 0.0;
-  long long contact_samples = 0;
   auto last_progress = wall_start;
+  const long long first_step = rs.step;
   const bool tty = isatty(fileno(stderr));
   bool interrupted = false;
-  long long step = 0;
-  double t = 0.0;
-  while (step < total_steps) {
+  double t = static_cast<double>(rs.step) * dt;
+  while (rs.step < total_steps) {
     if (options.stop_requested && options.stop_requested->load()) {
       interrupted = true;
       break;
     }
-    ++step;
-    t = static_cast<double>(step) * dt;
+    ++rs.step;
+    t = static_cast<double>(rs.step) * dt;
     const double angle = drive_.angle_at(t);
     dem.step(angle, drive_.omega_at(t));
     const double torque = dem.drive_torque_Nm();
     meter.add(t, dt, angle, torque);
     if (full_csv) full_csv->write_row({t, std::fmod(angle * kDegPerRad, 360.0), torque});
     const auto& samples = meter.samples();
-    for (; written_samples < samples.size(); ++written_samples) {
-      const auto& smp = samples[written_samples];
-      torque_csv.write_row(
+    for (; rs.written_samples < samples.size(); ++rs.written_samples) {
+      const auto& smp = samples[rs.written_samples];
+      torque_csv->write_row(
           {smp.time_s, std::fmod(smp.angle_rad * kDegPerRad, 360.0), smp.torque_Nm});
     }
-    if (!drive_started && t >= s.drive.start_time_s) {
-      drive_started = true;
-      e_drive_start = dem.energy();
+    if (!rs.drive_started && t >= s.drive.start_time_s) {
+      rs.drive_started = true;
+      rs.e_drive_start = dem.energy();
     }
-    if (t >= next_shape) {
+    if (t >= rs.next_shape_s) {
       const dem::Balls& b = dem.balls();
       shape.add_snapshot(b.position_m, b.radius_m);
-      pair_contacts_sum += static_cast<double>(dem.pair_contacts());
-      ++contact_samples;
-      next_shape += s.charge_shape_interval_s;
+      rs.pair_contacts_sum += static_cast<double>(dem.pair_contacts());
+      ++rs.contact_samples;
+      rs.next_shape_s += s.charge_shape_interval_s;
     }
-    if (t >= next_energy - 1e-12) {
+    if (t >= rs.next_energy_s - 1e-12) {
       write_energy(t);
-      next_energy += s.output.energy_interval_s;
+      rs.next_energy_s += s.output.energy_interval_s;
     }
-    if (s.output.vtk_interval_s > 0 && t >= next_frame - 1e-12) {
+    if (s.output.vtk_interval_s > 0 && t >= rs.next_frame_s - 1e-12) {
       write_frame(t);
-      next_frame += s.output.vtk_interval_s;
+      rs.next_frame_s += s.output.vtk_interval_s;
     }
+    const auto now = std::chrono::steady_clock::now();
+    bool checkpoint_due = false;
+    if (s.checkpoint.interval_s > 0.0 && t >= rs.next_checkpoint_s - 1e-12) {
+      rs.next_checkpoint_s += s.checkpoint.interval_s;
+      checkpoint_due = true;
+    }
+    if (s.checkpoint.wall_interval_s > 0.0 &&
+        std::chrono::duration<double>(now - last_checkpoint).count() >= s.checkpoint.wall_interval_s)
+      checkpoint_due = true;
+    if (checkpoint_due && rs.step < total_steps) write_checkpoint_now(t);
     if (options.progress) {
-      const auto now = std::chrono::steady_clock::now();
       const double since = std::chrono::duration<double>(now - last_progress).count();
-      if (since >= s.output.progress_interval_s || step == total_steps) {
+      if (since >= s.output.progress_interval_s || rs.step == total_steps) {
         last_progress = now;
         const double elapsed = std::chrono::duration<double>(now - wall_start).count();
-        const double rate = static_cast<double>(step) / std::max(elapsed, 1e-9);
-        const double frac = static_cast<double>(step) / static_cast<double>(total_steps);
+        const double rate = static_cast<double>(rs.step - first_step) / std::max(elapsed, 1e-9);
+        const double frac = static_cast<double>(rs.step) / static_cast<double>(total_steps);
         const int bar = static_cast<int>(frac * 30);
         std::fprintf(stderr, "%s[%s%s] t = %.3f / %.3f s  %5.1f%%  %.3g steps/s  ETA %s%s",
                      tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
                      std::string(static_cast<std::size_t>(30 - bar), '.').c_str(), t, s.end_time_s,
                      100.0 * frac, rate,
-                     duration_text(static_cast<double>(total_steps - step) / rate).c_str(),
+                     duration_text(static_cast<double>(total_steps - rs.step) / rate).c_str(),
                      tty ? "   " : "\n");
         std::fflush(stderr);
       }
     }
   }
   if (options.progress && tty) std::fprintf(stderr, "\n");
-  torque_csv.flush();
+  // The checkpoint comes before the closing rows and frame below, so that a resumed run drops them
+  // and its files continue exactly as an uninterrupted run's would.
+  if (s.checkpoint.at_end) write_checkpoint_now(t);
+  torque_csv->flush();
   if (full_csv) full_csv->flush();
   write_energy(t);
-  energy_csv.flush();
-  if (s.output.vtk_interval_s > 0 && frame > 0) write_frame(t);
+  energy_csv->flush();
+  if (s.output.vtk_interval_s > 0 && rs.frame > 0) write_frame(t);
+  const long long step = rs.step;
+  const double wall_time = rs.wall_time_s + elapsed_s();
 
   // Results.
   const analysis::TorqueResult tr = meter.result();
   io::write_torque_by_angle(out / "torque_by_angle.csv", tr);
   const analysis::ChargeShapeResult cs = shape.result();
   const dem::EnergyBudget e_end = dem.energy();
+  const dem::EnergyBudget& e_drive_start = rs.e_drive_start;
   const double drive_work = e_end.drive_work_J - e_drive_start.drive_work_J;
-  const double balance_error = drive_started && drive_work > 0.0
+  const double balance_error = rs.drive_started && drive_work > 0.0
                                    ? std::abs(residual(e_drive_start, e_end)) / drive_work
                                    : std::numeric_limits<double>::quiet_NaN();
-  const double wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const int threads = thread_count();
 
   nlohmann::json j;
@@ -378,10 +457,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       {"dissipated_tangential",
        e_end.dissipated_tangential_J - e_drive_start.dissipated_tangential_J},
       {"dissipated_rolling", e_end.dissipated_rolling_J - e_drive_start.dissipated_rolling_J}};
-  j["pair_contacts_mean"] =
-      contact_samples > 0 ? pair_contacts_sum / static_cast<double>(contact_samples) : 0.0;
-  j["ball_steps_per_s"] =
-      static_cast<double>(step) * static_cast<double>(info_.balls) / std::max(wall_time, 1e-9);
+  j["pair_contacts_mean"] = rs.contact_samples > 0
+                                ? rs.pair_contacts_sum / static_cast<double>(rs.contact_samples)
+                                : 0.0;
+  // Throughput of this part of the run (a resumed run's earlier parts are not timed here).
+  j["ball_steps_per_s"] = static_cast<double>(step - first_step) *
+                          static_cast<double>(info_.balls) / std::max(elapsed_s(), 1e-9);
+  j["restarts"] = rs.restarts;
   j["neighbour_rebuilds"] = dem.neighbour_rebuilds();
   io::write_json_atomic(out / "summary.json", j);
   return j;

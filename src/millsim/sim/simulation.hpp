@@ -7,7 +7,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 #include "millsim/dem/system.hpp"
+#include "millsim/sim/checkpoint.hpp"
 #include "millsim/sim/drive.hpp"
 #include "millsim/sim/scenario.hpp"
 
@@ -46,8 +49,13 @@ class Simulation {
   dem::DemSystem& mutable_dem() { return *dem_; }  // for tests that step the system themselves
   const DriveProfile& drive() const { return drive_; }
 
+  // Makes the next run() continue from a checkpoint of this scenario instead of starting at t = 0.
+  // The output files in the run folder are continued from where the checkpoint left them.
+  void resume_from(Checkpoint checkpoint);
+
   // Runs to scenario().end_time_s, writing every output into options.out_dir. Returns the summary
-  // (also written to summary.json). An interrupted run has "completed": false.
+  // (also written to summary.json). An interrupted run has "completed": false and, unless
+  // checkpoint.at_end is false, leaves a checkpoint to resume from.
   nlohmann::json run(const RunOptions& options);
 
  private:
@@ -55,6 +63,7 @@ class Simulation {
   BuildInfo info_;
   DriveProfile drive_;
   std::unique_ptr<dem::DemSystem> dem_;
+  std::optional<Checkpoint> resume_;
 };
 
 // Measured cost of one ball-step on one core of the reference machine, used for estimates.

@@ -1,0 +1,80 @@
+// Checkpoints: the complete state of a run (every system, its contact histories, the analysis
+// accumulators and the run loop's schedules and output positions), written in a versioned,
+// checksummed binary file (io/binary.hpp) so that `millsim run --resume DIR` continues the run
+// with the same results as if it had never stopped.
+//
+// Files in the run folder: checkpoint.bin (the latest) and checkpoint.prev.bin (the one before).
+// checkpoint.bin is replaced atomically (temp file, fsync, rename), so a crash or a full disk
+// while writing leaves the previous checkpoint in place; the previous one is kept as well, in case
+// the latest is damaged later.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "millsim/analysis/torque_meter.hpp"
+#include "millsim/config/config.hpp"
+#include "millsim/dem/system.hpp"
+#include "millsim/io/vtk.hpp"
+
+namespace millsim::sim {
+
+inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
+
+// Where a growing CSV file stood at the checkpoint.
+struct FileMark {
+  std::uint64_t bytes = 0;
+  std::uint64_t rows = 0;
+};
+
+// The run loop's own state: step count, output schedules and counters, energy references.
+struct RunState {
+  long long step = 0;
+  int frame = 0;  // VTK frames written
+  double next_energy_s = 0.0, next_frame_s = 0.0, next_shape_s = 0.0, next_checkpoint_s = 0.0;
+  std::uint64_t written_samples = 0;  // torque samples already in torque.csv
+  double pair_contacts_sum = 0.0;
+  long long contact_samples = 0;
+  dem::EnergyBudget e0, e_drive_start;
+  bool drive_started = false;
+  double wall_time_s = 0.0;  // wall-clock time of the run's parts before this one
+  int restarts = 0;          // how often the run was resumed
+  std::vector<io::PvdEntry> series;
+  FileMark torque_csv, torque_full_csv, energy_csv;
+};
+
+struct Checkpoint {
+  std::string millsim_version;
+  std::filesystem::path scenario_source;  // the scenario file the run started from
+  std::string scenario_text;              // its canonical text (every key)
+  double time_s = 0.0;
+  RunState run;
+  dem::DemState dem;
+  analysis::TorqueMeterState torque;
+  std::vector<double> shape_occupancy;
+  int shape_snapshots = 0;
+};
+
+// Writes dir/checkpoint.bin crash-safely, keeping the former one as checkpoint.prev.bin.
+void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& checkpoint);
+// Reads one checkpoint file; throws millsim::Error saying what is wrong with it.
+Checkpoint read_checkpoint(const std::filesystem::path& file);
+// The latest readable checkpoint of a run folder: checkpoint.bin, or checkpoint.prev.bin when the
+// former is missing or damaged (a warning names the reason). Throws millsim::Error when neither
+// can be read.
+Checkpoint read_latest_checkpoint(const std::filesystem::path& dir);
+
+// The keys a resumed run may change with --set (none changes the physics of what is already
+// simulated): the end time, the thread count, the progress and checkpoint intervals.
+const std::vector<std::string>& resumable_keys();
+
+// The scenario of a resumed run: the checkpoint's own, with the overrides applied. An override of
+// any other key than resumable_keys() is an InputError.
+config::Config resume_config(const Checkpoint& checkpoint,
+                             const std::vector<std::string>& overrides);
+
+}  // namespace millsim::sim

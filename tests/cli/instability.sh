@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Each kind of instability, provoked by a scenario, stops the run with exit code 3 and a message
+# that names the cause, the ball, the time and the parameter to change; no summary.json is left
+# that could pass for a result. (A non-finite state cannot be reached from a valid scenario, since
+# the checks below stop a run first: tests/unit/dem/instability_test.cpp injects one.)
+set -u
+bin="$1"; src="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+case="$src/cases/sala/dry.toml"
+base=(--quiet --end-time 1 --set charge.filling_fraction=0.05 --set drive.start_time_s=0
+      --set drive.ramp_time_s=0 --set analysis.settling_time_s=0 --set output.vtk_interval_s=0)
+
+expect_instability() {  # name, message fragments..., then -- and the extra arguments
+  local name="$1"; shift
+  local fragments=()
+  while [[ "$1" != "--" ]]; do fragments+=("$1"); shift; done
+  shift
+  "$bin" run "$case" --out "$tmp/$name" "${base[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
+  local rc=$?
+  [[ $rc -eq 3 ]] || fail "$name: exit code $rc (expected 3): $(cat "$tmp/$name.err")"
+  for f in "${fragments[@]}"; do
+    grep -qF -- "$f" "$tmp/$name.err" || fail "$name: message lacks '$f': $(cat "$tmp/$name.err")"
+  done
+  [[ ! -e "$tmp/$name/summary.json" ]] || fail "$name: a summary.json was written"
+  echo "$name: $(cut -c1-150 "$tmp/$name.err")"
+}
+
+# The time step was chosen for impacts at 0.01 m/s; the balls hit at metres per second.
+expect_instability step "time step beyond the stability limit" "at t = " "ball " \
+  "contact.reference_speed_m_s" -- --set contact.reference_speed_m_s=0.01 --set contact.dt_fraction=0.2
+
+# Balls of a soft rubber (E = 100 kPa) sink into each other.
+expect_instability overlap "overlap beyond the safe fraction" "at t = " "ball " \
+  "contact.max_overlap_fraction" "youngs_modulus_Pa" -- \
+  --set balls.youngs_modulus_Pa=1e5 --set mill.material.youngs_modulus_Pa=1e5
+
+# A liner with a hole at the bottom: the charge falls out through the shell.
+"$bin" geometry "$case" --out "$tmp/stl" > /dev/null || fail "geometry export"
+/usr/bin/python3 - "$tmp/stl" "$tmp/holed.stl" <<'PY' || fail "making the holed liner"
+import math, struct, sys, os
+tris = []
+for name in ["shell", "lifters"]:
+    data = open(os.path.join(sys.argv[1], name + ".stl"), "rb").read()
+    n = struct.unpack_from("<I", data, 80)[0]
+    for i in range(n):
+        v = struct.unpack_from("<12f", data, 84 + 50 * i)
+        t = [v[3:6], v[6:9], v[9:12]]
+        cx, cy = sum(p[0] for p in t) / 3, sum(p[1] for p in t) / 3
+        if abs(math.degrees(math.atan2(cy, cx)) + 90.0) > 25.0:  # drop 50° around the bottom
+            tris.append(t)
+with open(sys.argv[2], "w") as f:
+    f.write("solid holed\n")
+    for t in tris:
+        f.write(" facet normal 0 0 0\n  outer loop\n")
+        for p in t:
+            f.write("   vertex %.9g %.9g %.9g\n" % p)
+        f.write("  endloop\n endfacet\n")
+    f.write("endsolid holed\n")
+PY
+expect_instability leak "ball left the mill" "through the shell" "at t = " "mill.liner_stl" -- \
+  --set "mill.liner_stl=$tmp/holed.stl"
+echo "instability: each kind stops the run with its own message and exit code 3"
