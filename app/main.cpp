@@ -13,8 +13,8 @@
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
 #include "millsim/geometry/stl.hpp"
-#include "millsim/sim/postprocess.hpp"
 #include "millsim/sim/checkpoint.hpp"
+#include "millsim/sim/postprocess.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
 
@@ -150,9 +150,8 @@ int main(int argc, char** argv) {
     } else if (case_file.empty()) {
       throw millsim::InputError("case", "(none)", "a scenario file, or --resume DIR");
     }
-    const millsim::config::Config cfg = checkpoint
-                                            ? millsim::sim::resume_config(*checkpoint, sets)
-                                            : millsim::config::load_config(case_file, sets);
+    const millsim::config::Config cfg = checkpoint ? millsim::sim::resume_config(*checkpoint, sets)
+                                                   : millsim::config::load_config(case_file, sets);
     millsim::sim::Scenario scenario = millsim::sim::build_scenario(cfg);
     if (threads > 0) scenario.threads = threads;
     millsim::set_thread_count(scenario.threads);
@@ -203,8 +202,10 @@ int main(int argc, char** argv) {
       const auto latest = options.out_dir / millsim::sim::kCheckpointFile;
       if (!std::filesystem::exists(latest)) throw;
       throw millsim::Error(std::string(e.what()) + "; the run's last checkpoint " +
-                           latest.string() + " is intact: fix the cause and continue with "
-                           "`millsim run --resume " + options.out_dir.string() + "`");
+                           latest.string() +
+                           " is intact: fix the cause and continue with "
+                           "`millsim run --resume " +
+                           options.out_dir.string() + "`");
     }
     std::cout << summary.dump(2) << "\n";
     std::cout << "results in " << options.out_dir.string() << "\n";

@@ -153,9 +153,10 @@ namespace millsim::analysis {
 
 void ChargeShape::restore(std::vector<double> occupancy, int snapshots) {
   if (occupancy.size() != occupancy_.size() || snapshots < 0)
-    throw Error(fmt::format("charge-shape state with {} bins and {} snapshots does not fit a "
-                            "histogram of {} bins",
-                            occupancy.size(), snapshots, occupancy_.size()));
+    throw Error(
+        fmt::format("charge-shape state with {} bins and {} snapshots does not fit a "
+                    "histogram of {} bins",
+                    occupancy.size(), snapshots, occupancy_.size()));
   occupancy_ = std::move(occupancy);
   snapshots_ = snapshots;
 }

@@ -473,8 +473,8 @@ void DemSystem::check_state() const {
       const double r = balls_.radius_m[b];
       const double rho = std::hypot(x.x(), x.y());
       const bool through_shell = rho > settings_.containment_radius_m + r;
-      const bool through_end = x.z() < settings_.containment_z_min_m - r ||
-                               x.z() > settings_.containment_z_max_m + r;
+      const bool through_end =
+          x.z() < settings_.containment_z_min_m - r || x.z() > settings_.containment_z_max_m + r;
       if (through_shell || through_end)
         throw InstabilityError(fmt::format(
             "ball left the mill: ball {} passed through {} at t = {:.6g} s (step {}), centre at "

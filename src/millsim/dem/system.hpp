@@ -178,7 +178,7 @@ class DemSystem {
 
   // Running per-ball energy ledgers (summed only when asked, in a fixed order).
   std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
-  std::vector<double> overlap_ratio_;  // worst overlap / radius of the last evaluation
+  std::vector<double> overlap_ratio_;   // worst overlap / radius of the last evaluation
   std::vector<double> contact_omega2_;  // largest k_n/m* of the ball's contacts, last evaluation
   double drive_torque_Nm_ = 0.0;
   double drive_work_J_ = 0.0;

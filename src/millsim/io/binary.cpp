@@ -149,8 +149,7 @@ void write_container_file(const std::filesystem::path& path, std::uint32_t forma
     const std::string reason = std::strerror(errno);
     std::error_code ignored;
     std::filesystem::remove(temp, ignored);
-    throw Error(fmt::format("cannot write the checkpoint {}: {}: {}{}", path.string(), what,
-                            reason,
+    throw Error(fmt::format("cannot write the checkpoint {}: {}: {}{}", path.string(), what, reason,
                             errno == ENOSPC ? " (the disk is full: free space and resume)" : ""));
   };
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -189,9 +188,10 @@ std::string read_container_file(const std::filesystem::path& path, std::uint32_t
     throw Error(fmt::format("{} has checkpoint format version {}; this millsim reads version {}",
                             where, version, format_version));
   if (length != bytes.size() - kHeaderBytes - 4)
-    throw Error(fmt::format("{} is truncated or padded: the header says {} payload bytes, the file "
-                            "holds {}",
-                            where, length, bytes.size() - kHeaderBytes - 4));
+    throw Error(
+        fmt::format("{} is truncated or padded: the header says {} payload bytes, the file "
+                    "holds {}",
+                    where, length, bytes.size() - kHeaderBytes - 4));
   std::string payload = bytes.substr(kHeaderBytes, static_cast<std::size_t>(length));
   std::uint32_t crc = 0;
   std::memcpy(&crc, bytes.data() + kHeaderBytes + length, 4);

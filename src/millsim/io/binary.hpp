@@ -46,7 +46,8 @@ class ByteWriter {
 // array length throws millsim::Error naming the file and the field.
 class ByteReader {
  public:
-  ByteReader(std::string_view bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {}
+  ByteReader(std::string_view bytes, std::string source)
+      : bytes_(bytes), source_(std::move(source)) {}
 
   void name(std::string_view field);  // the next field must be `field`
   std::uint8_t u8();

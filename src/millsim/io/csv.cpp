@@ -90,12 +90,12 @@ CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string>
   check_columns(path_, columns_);
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path_, ec);
-  if (ec)
-    throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
+  if (ec) throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
   if (size < at.bytes)
-    throw Error(fmt::format("cannot continue {}: it holds {} bytes, the checkpoint recorded {} "
-                            "(the file was truncated after the checkpoint)",
-                            path_.string(), size, at.bytes));
+    throw Error(
+        fmt::format("cannot continue {}: it holds {} bytes, the checkpoint recorded {} "
+                    "(the file was truncated after the checkpoint)",
+                    path_.string(), size, at.bytes));
   const std::string header = header_line(columns_);
   {
     std::ifstream in(path_, std::ios::binary);
@@ -106,11 +106,9 @@ CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string>
                               header.substr(0, header.size() - 1)));
   }
   std::filesystem::resize_file(path_, at.bytes, ec);
-  if (ec)
-    throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
+  if (ec) throw Error(fmt::format("cannot continue {}: {}", path_.string(), ec.message()));
   file_.reset(std::fopen(path_.c_str(), "ab"));
-  if (!file_)
-    throw Error(fmt::format("cannot open {}: {}", path_.string(), std::strerror(errno)));
+  if (!file_) throw Error(fmt::format("cannot open {}: {}", path_.string(), std::strerror(errno)));
 }
 
 std::uintmax_t CsvWriter::sync() {
@@ -119,8 +117,8 @@ std::uintmax_t CsvWriter::sync() {
     throw Error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   struct stat st {};
   if (::fstat(fileno(file_.get()), &st) != 0)
-    throw Error(fmt::format("cannot tell the length of {}: {}", path_.string(),
-                            std::strerror(errno)));
+    throw Error(
+        fmt::format("cannot tell the length of {}: {}", path_.string(), std::strerror(errno)));
   return static_cast<std::uintmax_t>(st.st_size);
 }
 

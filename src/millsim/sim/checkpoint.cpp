@@ -49,10 +49,8 @@ class Writer {
     --in_array_;
   }
   template <class T>
-    requires std::is_class_v<T>
-  void put(const T& s) {
-    members(*this, s);
-  }
+  requires std::is_class_v<T>
+  void put(const T& s) { members(*this, s); }
 
   io::ByteWriter& w_;
   int in_array_ = 0;
@@ -100,10 +98,8 @@ class Reader {
     --in_array_;
   }
   template <class T>
-    requires std::is_class_v<T>
-  void get(T& s) {
-    members(*this, s);
-  }
+  requires std::is_class_v<T>
+  void get(T& s) { members(*this, s); }
 
   io::ByteReader& r_;
   int in_array_ = 0;
@@ -111,7 +107,7 @@ class Reader {
 
 // Member lists. S is T or const T.
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::ContactHistory>
+requires std::is_same_v<std::remove_const_t<S>, dem::ContactHistory>
 void members(A& a, S& h) {
   a.field("tangential_spring_m", h.tangential_spring_m);
   a.field("rolling_moment_Nm", h.rolling_moment_Nm);
@@ -119,7 +115,7 @@ void members(A& a, S& h) {
   a.field("rolling_energy_J", h.rolling_energy_J);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::ContactWork>
+requires std::is_same_v<std::remove_const_t<S>, dem::ContactWork>
 void members(A& a, S& w) {
   a.field("normal", w.normal);
   a.field("normal_damping_N", w.normal_damping_N);
@@ -129,7 +125,7 @@ void members(A& a, S& w) {
   a.field("rolling_energy_change_J", w.rolling_energy_change_J);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::WallSlot>
+requires std::is_same_v<std::remove_const_t<S>, dem::WallSlot>
 void members(A& a, S& s) {
   a.field("surface", s.surface);
   a.field("point_body", s.point_body);
@@ -138,13 +134,13 @@ void members(A& a, S& s) {
   a.field("point_lab", s.point_lab);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::WallLoad>
+requires std::is_same_v<std::remove_const_t<S>, dem::WallLoad>
 void members(A& a, S& l) {
   a.field("force_N", l.force_N);
   a.field("torque_z_Nm", l.torque_z_Nm);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::Balls>
+requires std::is_same_v<std::remove_const_t<S>, dem::Balls>
 void members(A& a, S& b) {
   a.field("position_m", b.position_m);
   a.field("velocity_m_s", b.velocity_m_s);
@@ -156,7 +152,7 @@ void members(A& a, S& b) {
   a.field("inertia_kg_m2", b.inertia_kg_m2);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::DemState>
+requires std::is_same_v<std::remove_const_t<S>, dem::DemState>
 void members(A& a, S& s) {
   a.field("balls", s.balls);
   a.field("wall_angle_rad", s.wall_angle_rad);
@@ -194,7 +190,7 @@ void members(A& a, S& s) {
   a.field("overlap_ratio", s.overlap_ratio);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, analysis::TorqueSample>
+requires std::is_same_v<std::remove_const_t<S>, analysis::TorqueSample>
 void members(A& a, S& s) {
   a.field("time_s", s.time_s);
   a.field("angle_rad", s.angle_rad);
@@ -203,7 +199,7 @@ void members(A& a, S& s) {
   a.field("power_W", s.power_W);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, analysis::TorqueMeterState>
+requires std::is_same_v<std::remove_const_t<S>, analysis::TorqueMeterState>
 void members(A& a, S& s) {
   a.field("started", s.started);
   a.field("origin_s", s.origin_s);
@@ -219,7 +215,7 @@ void members(A& a, S& s) {
   a.field("samples", s.samples);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, dem::EnergyBudget>
+requires std::is_same_v<std::remove_const_t<S>, dem::EnergyBudget>
 void members(A& a, S& e) {
   a.field("kinetic_J", e.kinetic_J);
   a.field("potential_J", e.potential_J);
@@ -230,20 +226,20 @@ void members(A& a, S& e) {
   a.field("dissipated_rolling_J", e.dissipated_rolling_J);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, io::PvdEntry>
+requires std::is_same_v<std::remove_const_t<S>, io::PvdEntry>
 void members(A& a, S& e) {
   a.field("time_s", e.time_s);
   a.field("file", e.file);
   a.field("part", e.part);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, FileMark>
+requires std::is_same_v<std::remove_const_t<S>, FileMark>
 void members(A& a, S& m) {
   a.field("bytes", m.bytes);
   a.field("rows", m.rows);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, RunState>
+requires std::is_same_v<std::remove_const_t<S>, RunState>
 void members(A& a, S& r) {
   a.field("step", r.step);
   a.field("frame", r.frame);
@@ -265,7 +261,7 @@ void members(A& a, S& r) {
   a.field("energy_csv", r.energy_csv);
 }
 template <class A, class S>
-  requires std::is_same_v<std::remove_const_t<S>, Checkpoint>
+requires std::is_same_v<std::remove_const_t<S>, Checkpoint>
 void members(A& a, S& c) {
   a.field("millsim_version", c.millsim_version);
   if constexpr (A::reading) {
@@ -333,9 +329,12 @@ Checkpoint read_latest_checkpoint(const std::filesystem::path& dir) {
 }
 
 const std::vector<std::string>& resumable_keys() {
-  static const std::vector<std::string> keys = {
-      "run.end_time_s", "run.threads", "output.progress_interval_s", "checkpoint.interval_s",
-      "checkpoint.wall_interval_s", "checkpoint.at_end"};
+  static const std::vector<std::string> keys = {"run.end_time_s",
+                                                "run.threads",
+                                                "output.progress_interval_s",
+                                                "checkpoint.interval_s",
+                                                "checkpoint.wall_interval_s",
+                                                "checkpoint.at_end"};
   return keys;
 }
 
@@ -350,9 +349,9 @@ config::Config resume_config(const Checkpoint& checkpoint,
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(key, eq == std::string::npos ? "" : o.substr(eq + 1),
-                       "unchanged when resuming a run (a resumed run may change only " + list +
-                           ")");
+      throw InputError(
+          key, eq == std::string::npos ? "" : o.substr(eq + 1),
+          "unchanged when resuming a run (a resumed run may change only " + list + ")");
     }
   }
   return config::parse_config(checkpoint.scenario_text, checkpoint.scenario_source, overrides);

@@ -17,9 +17,9 @@
 #include "millsim/io/files.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/io/torque_csv.hpp"
-#include "millsim/sim/summary_keys.hpp"
 #include "millsim/io/vtk.hpp"
 #include "millsim/sim/charge.hpp"
+#include "millsim/sim/summary_keys.hpp"
 
 namespace millsim::sim {
 
@@ -220,10 +220,15 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   }
 
   const std::vector<std::string> torque_columns = {"time_s", "angle_deg", "torque_Nm"};
-  const std::vector<std::string> energy_columns = {
-      "time_s",           "drive_work_J",        "kinetic_J",
-      "potential_J",      "elastic_J",           "dissipated_normal_J",
-      "dissipated_tangential_J", "dissipated_rolling_J", "balance_residual_J"};
+  const std::vector<std::string> energy_columns = {"time_s",
+                                                   "drive_work_J",
+                                                   "kinetic_J",
+                                                   "potential_J",
+                                                   "elastic_J",
+                                                   "dissipated_normal_J",
+                                                   "dissipated_tangential_J",
+                                                   "dissipated_rolling_J",
+                                                   "balance_residual_J"};
   auto open_csv = [&](const char* name, const std::vector<std::string>& columns,
                       const FileMark& mark) {
     return resuming ? std::make_unique<io::CsvWriter>(
@@ -381,7 +386,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       checkpoint_due = true;
     }
     if (s.checkpoint.wall_interval_s > 0.0 &&
-        std::chrono::duration<double>(now - last_checkpoint).count() >= s.checkpoint.wall_interval_s)
+        std::chrono::duration<double>(now - last_checkpoint).count() >=
+            s.checkpoint.wall_interval_s)
       checkpoint_due = true;
     if (checkpoint_due && rs.step < total_steps) write_checkpoint_now(t);
     if (options.progress) {
@@ -457,9 +463,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       {"dissipated_tangential",
        e_end.dissipated_tangential_J - e_drive_start.dissipated_tangential_J},
       {"dissipated_rolling", e_end.dissipated_rolling_J - e_drive_start.dissipated_rolling_J}};
-  j["pair_contacts_mean"] = rs.contact_samples > 0
-                                ? rs.pair_contacts_sum / static_cast<double>(rs.contact_samples)
-                                : 0.0;
+  j["pair_contacts_mean"] =
+      rs.contact_samples > 0 ? rs.pair_contacts_sum / static_cast<double>(rs.contact_samples) : 0.0;
   // Throughput of this part of the run (a resumed run's earlier parts are not timed here).
   j["ball_steps_per_s"] = static_cast<double>(step - first_step) *
                           static_cast<double>(info_.balls) / std::max(elapsed_s(), 1e-9);

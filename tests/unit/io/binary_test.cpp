@@ -150,9 +150,8 @@ TEST_F(Binary, DamageIsNamed) {
             std::string::npos);
 
   millsim::io::write_file_atomic(file("other.bin"), "solid cube\nendsolid\n" + good);
-  EXPECT_NE(
-      expect_error([&] { read_container_file(file("other.bin"), 3); }).find("not a millsim"),
-      std::string::npos);
+  EXPECT_NE(expect_error([&] { read_container_file(file("other.bin"), 3); }).find("not a millsim"),
+            std::string::npos);
 
   EXPECT_THROW(read_container_file(file("missing.bin"), 3), Error);
 }

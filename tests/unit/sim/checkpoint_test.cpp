@@ -26,10 +26,14 @@ using millsim::sim::Simulation;
 
 // A small, quick charge in the SALA mill: 45 balls, turning, the averaging window after 0.2 s.
 std::vector<std::string> small_mill(double end_time_s) {
-  return {"charge.filling_fraction=0.01",   "contact.dt_fraction=0.1",
-          "analysis.settling_time_s=0.01",  "output.vtk_interval_s=0.05",
-          "drive.start_time_s=0",           "drive.ramp_time_s=0.01",
-          "checkpoint.wall_interval_s=0",   "run.end_time_s=" + std::to_string(end_time_s),
+  return {"charge.filling_fraction=0.01",
+          "contact.dt_fraction=0.1",
+          "analysis.settling_time_s=0.01",
+          "output.vtk_interval_s=0.05",
+          "drive.start_time_s=0",
+          "drive.ramp_time_s=0.01",
+          "checkpoint.wall_interval_s=0",
+          "run.end_time_s=" + std::to_string(end_time_s),
           "analysis.charge_shape_interval_s=0.01"};
 }
 
@@ -39,8 +43,8 @@ millsim::config::Config config(const std::vector<std::string>& sets) {
 
 // Unique per process: ctest runs the test cases of this file in parallel.
 fs::path fresh_folder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("millsim_checkpoint_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("millsim_checkpoint_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -136,7 +140,8 @@ TEST(Checkpoint, ADamagedLatestFallsBackToThePreviousOne) {
     run(sim, dir);
   }
   ASSERT_TRUE(fs::exists(dir / millsim::sim::kPreviousCheckpointFile));
-  const Checkpoint previous = millsim::sim::read_checkpoint(dir / millsim::sim::kPreviousCheckpointFile);
+  const Checkpoint previous =
+      millsim::sim::read_checkpoint(dir / millsim::sim::kPreviousCheckpointFile);
   std::string bytes = millsim::io::read_file(dir / millsim::sim::kCheckpointFile);
   bytes[bytes.size() / 2] ^= 0x01;
   millsim::io::write_file_atomic(dir / millsim::sim::kCheckpointFile, bytes);
