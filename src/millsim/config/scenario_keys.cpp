@@ -57,9 +57,12 @@ KeySpec text(std::string key, std::string def, std::vector<std::string> choices,
 }
 
 void add_material(Schema& s, const std::string& section, const std::string& what) {
-  s.add(positive(section + ".density_kg_m3", "7800", "kg/m³", 1e5, "Density of the " + what + "."));
-  s.add(positive(section + ".youngs_modulus_Pa", "200e9", "Pa", 1e13,
-                 "Young's modulus of the " + what + "."));
+  // Lower bounds: lighter than air, or softer than the softest silicone rubbers, is not a solid
+  // (and a mass or stiffness near zero makes the contact time, hence the step, meaningless).
+  s.add(
+      real(section + ".density_kg_m3", "7800", "kg/m³", 1.0, 1e5, "Density of the " + what + "."));
+  s.add(real(section + ".youngs_modulus_Pa", "200e9", "Pa", 1e4, 1e13,
+             "Young's modulus of the " + what + "."));
   s.add(real(section + ".poisson_ratio", "0.3", "-", -1.0, 0.5,
              "Poisson's ratio of the " + what + ".", true, true));
 }
@@ -89,6 +92,9 @@ Schema build() {
   s.add(integer("run.threads", "0", 0, 1024,
                 "OpenMP threads; 0 uses the OpenMP default (all cores, or OMP_NUM_THREADS). "
                 "`--threads` overrides it."));
+  s.add(integer("run.max_steps", "10000000000", 1, 1e15,
+                "Refuse scenarios whose run.end_time_s / time step exceeds this many steps (guards "
+                "against typos: the default case takes about 2·10⁶)."));
 
   // [mill]
   s.add(real("mill.inner_diameter_m", "0.300", "m", 0.02, 20.0,
@@ -160,8 +166,10 @@ Schema build() {
     c.type = KeyType::integer_list;
     s.add(c);
   }
-  s.add(integer("charge.max_balls", "2000000", 1, 1e9,
-                "Refuse scenarios with more balls than this (guards against typos)."));
+  s.add(integer("charge.max_balls", "2000000", 1, 1e8,
+                "Refuse scenarios with more balls than this (guards against typos). Whatever its "
+                "value, a charge whose run would need more than 90 % of the machine's memory "
+                "(about 8 KiB per ball) is refused too."));
   s.add(real("charge.placement_gap", "0.05", "-", 0.0, 1.0,
              "Initial lattice spacing is (1 + gap) × the largest diameter; balls are jittered by "
              "a fraction of the gap, placed lowest first, then fall and settle."));
@@ -180,14 +188,18 @@ Schema build() {
                  "at the reference speed lasts as long as the Hertz one."));
   s.add(positive("contact.dt_s", "", "s", 1.0,
                  "Fixed time step. Unset: `dt_fraction` × the shortest Hertz contact time at the "
-                 "reference speed."));
-  s.add(real("contact.dt_fraction", "0.05", "-", 0.001, 0.5,
+                 "reference speed. Refused when longer than the stability limit (the upper bound "
+                 "of `dt_fraction`, lower for strongly damped contacts) times that contact time."));
+  s.add(real("contact.dt_fraction", "0.05", "-", 0.001, 0.2,
              "Time step as a fraction of the contact time of the stiffest pair (20 steps per "
-             "collision at the default).",
+             "collision at the default; at least 5). Strongly damped contacts (low restitution) "
+             "need a smaller one: a value beyond the stability limit of the damped springs is "
+             "refused (docs/theory.md).",
              false, false));
-  s.add(positive("contact.reference_speed_m_s", "", "m/s", 1e3,
-                 "Impact speed used for the contact time. Unset: shell speed plus free-fall speed "
-                 "over the diameter, ωR + √(2gD)."));
+  s.add(real("contact.reference_speed_m_s", "", "m/s", 0.01, 1e3,
+             "Impact speed used for the contact time. Unset: shell speed plus free-fall speed "
+             "over the diameter, ωR + √(2gD). The contact time grows as v^(−1/5), so a speed far "
+             "below the real impacts gives a step too long for them."));
   s.add(real("contact.wall_merge_angle_deg", "10.0", "deg", 0.0, 45.0,
              "Contacts of one ball with wall triangles whose normals differ by less than this "
              "count once (a smooth wall made of facets)."));

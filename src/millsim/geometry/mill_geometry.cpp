@@ -110,6 +110,19 @@ void check_lifters(const LifterSpec& lifter, double radius_m) {
                       std::atan(0.5 * lifter.width_m / lifter.height_m) * kDegPerRad));
     }
   }
+  // The top face must lie inside the shell: corners beyond the chord of the shell circle at the
+  // lifter's height would stand outside the drum, and the bar would be a flat cut of the shell.
+  const double top_half_m = 0.5 * lifter_top_width_m(lifter);
+  const double chord_half_m =
+      std::sqrt(radius_m * radius_m - (radius_m - lifter.height_m) * (radius_m - lifter.height_m));
+  if (top_half_m >= chord_half_m) {
+    throw InputError(
+        "lifters.width_m", str(lifter.width_m),
+        fmt::format("a lifter whose top face lies inside the shell: the top is {:.4g} m wide, but "
+                    "the chord of the {:.4g} m radius shell at the lifter height {:.4g} m is only "
+                    "{:.4g} m",
+                    2.0 * top_half_m, radius_m, lifter.height_m, 2.0 * chord_half_m));
+  }
   // Angular half-span of a bar seen from the axis: the widest of its base corners (on the tangent
   // line at distance R) and its top corners (at distance R - h). Along a straight side face the
   // angle is monotonic, so the corners bound it.

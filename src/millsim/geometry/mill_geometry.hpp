@@ -42,7 +42,8 @@ struct MillMeshes {
 
 // Builds the drum meshes. Throws millsim::InputError (a millsim::Error) naming the DrumSpec field
 // when the spec is impossible: non-positive sizes, facets too coarse or too fine, lifters taller
-// than the radius, overlapping one another, or with a top width <= 0.
+// than the radius, overlapping one another, with a top width <= 0, or with a top face wider than
+// the chord of the shell at the lifter's height (corners outside the drum).
 MillMeshes build_drum(const DrumSpec& spec);
 
 // Width of the lifter's top face: width_m - 2 height_m tan(face_angle) for a trapezoid, width_m

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "millsim/core/constants.hpp"
@@ -27,7 +28,84 @@ double mean_cubed_diameter(const ChargeSpec& c) {
   return std::pow(c.diameter_m, 3);
 }
 
+// Largest double below 2^63, so that llround of anything smaller fits a long long.
+constexpr double kMaxCountAsDouble = 9.2e18;
+// Rows of the initial lattice across the mill, or layers along it, beyond which it is not built.
+constexpr double kMaxLatticeRows = 1e6;
+
+// The initial lattice: cubic, spacing (1 + gap) d_max, inside the free radius and between the end
+// walls, each site one ball diameter plus half a gap clear of every wall.
+struct Lattice {
+  double spacing_m = 0.0, r_free_m = 0.0, z_lo_m = 0.0;
+  long long nr = 0, nz = 0;  // rows |i| <= nr across, nz layers along the axis
+  bool too_fine = false;     // more than kMaxLatticeRows rows or layers: nr and nz are not set
+};
+
+Lattice lattice_of(const Scenario& s, double d_max_m) {
+  Lattice l;
+  const double gap = s.charge.placement_gap * d_max_m;
+  l.spacing_m = d_max_m + gap;
+  const double lifter = s.drum.lifters.count > 0 ? s.drum.lifters.height_m : 0.0;
+  l.r_free_m = s.mill_radius_m() - lifter - 0.5 * d_max_m - 0.5 * gap;
+  l.z_lo_m = 0.5 * d_max_m + 0.5 * gap;
+  const double z_hi = s.drum.length_m - 0.5 * d_max_m - 0.5 * gap;
+  const double nr = std::floor(l.r_free_m / l.spacing_m);
+  const double nz = std::floor((z_hi - l.z_lo_m) / l.spacing_m) + 1.0;
+  // Balls this small are refused by check_run_size (grid cells) first; stay within integers.
+  if (!(nr < kMaxLatticeRows && nz < kMaxLatticeRows)) {
+    l.too_fine = true;
+    return l;
+  }
+  l.nr = static_cast<long long>(nr);  // negative: no room at all, no rows
+  l.nz = std::max(0LL, static_cast<long long>(nz));
+  return l;
+}
+
+// Largest |ix| of the sites in row iy inside the free radius (x² + y² <= r²), or -1 for none.
+long long row_half_width(const Lattice& l, long long iy) {
+  const double y = static_cast<double>(iy) * l.spacing_m;
+  const double r2 = l.r_free_m * l.r_free_m;
+  if (y * y > r2) return -1;
+  const auto inside = [&](long long ix) {
+    const double x = static_cast<double>(ix) * l.spacing_m;
+    return x * x + y * y <= r2;
+  };
+  // Start from the analytic bound and correct it by the exact test used for the sites.
+  long long ix = std::min(l.nr, static_cast<long long>(std::sqrt(r2 - y * y) / l.spacing_m));
+  while (ix < l.nr && inside(ix + 1)) ++ix;
+  while (ix >= 0 && !inside(ix)) --ix;
+  return ix;
+}
+
 }  // namespace
+
+std::string count_key(const ChargeSpec& c) {
+  return c.distribution == SizeDistribution::list ? "charge.counts" : "charge.filling_fraction";
+}
+std::string count_value(const ChargeSpec& c) {
+  return c.distribution == SizeDistribution::list ? fmt::format("[{}]", fmt::join(c.counts, ", "))
+                                                  : fmt::format("{:g}", c.filling_fraction);
+}
+
+double lattice_site_count(const Scenario& s, double d_max_m) {
+  const Lattice l = lattice_of(s, d_max_m);
+  if (l.too_fine) return std::numeric_limits<double>::infinity();
+  double sites = 0.0;
+  for (long long iy = -l.nr; iy <= l.nr; ++iy)
+    sites += static_cast<double>(2 * row_half_width(l, iy) + 1) * static_cast<double>(l.nz);
+  return sites;
+}
+
+double ball_count_estimate(const Scenario& s) {
+  const auto& c = s.charge;
+  if (c.distribution == SizeDistribution::list) {
+    double n = 0.0;
+    for (long long k : c.counts) n += static_cast<double>(k);
+    return n;
+  }
+  const double v_ball = kPi / 6.0 * mean_cubed_diameter(c);
+  return c.filling_fraction * (1.0 - c.bed_porosity) * drum_volume_m3(s) / v_ball;
+}
 
 long long ball_count_for_filling(const Scenario& s) {
   const auto& c = s.charge;
@@ -36,8 +114,9 @@ long long ball_count_for_filling(const Scenario& s) {
     for (long long k : c.counts) n += k;
     return n;
   }
-  const double v_ball = kPi / 6.0 * mean_cubed_diameter(c);
-  const double n = c.filling_fraction * (1.0 - c.bed_porosity) * drum_volume_m3(s) / v_ball;
+  const double n = ball_count_estimate(s);
+  // Beyond the range of long long (balls of a nanometre): saturate instead of overflowing.
+  if (!(n < kMaxCountAsDouble)) return std::numeric_limits<long long>::max();
   return static_cast<long long>(std::llround(n));
 }
 
@@ -45,10 +124,9 @@ std::vector<double> ball_diameters(const Scenario& s) {
   const auto& c = s.charge;
   const long long n = ball_count_for_filling(s);
   if (n < 1)
-    throw InputError("charge.filling_fraction", fmt::format("{:g}", c.filling_fraction),
-                     "a filling that holds at least one ball");
+    throw InputError(count_key(c), count_value(c), "a filling that holds at least one ball");
   if (n > c.max_balls)
-    throw InputError("charge.filling_fraction", fmt::format("{:g}", c.filling_fraction),
+    throw InputError(count_key(c), count_value(c),
                      fmt::format("a charge of at most charge.max_balls = {} balls ({} requested)",
                                  c.max_balls, n));
   std::vector<double> d;
@@ -69,30 +147,30 @@ std::vector<double> ball_diameters(const Scenario& s) {
 dem::Balls place_charge(const Scenario& s, const std::vector<double>& diameters_m) {
   const double d_max = *std::max_element(diameters_m.begin(), diameters_m.end());
   const double gap = s.charge.placement_gap * d_max;
-  const double spacing = d_max + gap;
-  const double lifter = s.drum.lifters.count > 0 ? s.drum.lifters.height_m : 0.0;
-  const double r_free = s.mill_radius_m() - lifter - 0.5 * d_max - 0.5 * gap;
-  const double z_lo = 0.5 * d_max + 0.5 * gap, z_hi = s.drum.length_m - 0.5 * d_max - 0.5 * gap;
-
+  const Lattice l = lattice_of(s, d_max);
+  if (l.too_fine)
+    throw InputError("charge.diameter_m", fmt::format("{:g}", d_max),
+                     "balls large enough for an initial lattice of at most 10^6 rows across the "
+                     "mill");
+  const double sites_total = lattice_site_count(s, d_max);
+  if (sites_total < static_cast<double>(diameters_m.size()))
+    throw InputError(
+        count_key(s.charge), count_value(s.charge),
+        fmt::format("a charge that fits the initial lattice ({:.0f} sites for {} balls); "
+                    "lower the filling or charge.placement_gap",
+                    sites_total, diameters_m.size()));
+  // Lowest sites first (by y, then x, then z): the order in which the rows are walked. Only as
+  // many sites as there are balls are made, however large the mill.
   std::vector<Vec3> sites;
-  const int nr = static_cast<int>(std::floor(r_free / spacing));
-  const int nz = static_cast<int>(std::floor((z_hi - z_lo) / spacing)) + 1;
-  for (int iy = -nr; iy <= nr; ++iy)
-    for (int ix = -nr; ix <= nr; ++ix) {
-      const double x = ix * spacing, y = iy * spacing;
-      if (x * x + y * y > r_free * r_free) continue;
-      for (int iz = 0; iz < nz; ++iz) sites.emplace_back(x, y, z_lo + iz * spacing);
-    }
-  if (sites.size() < diameters_m.size())
-    throw InputError("charge.filling_fraction", fmt::format("{:g}", s.charge.filling_fraction),
-                     fmt::format("a charge that fits the initial lattice ({} sites for {} balls); "
-                                 "lower the filling or charge.placement_gap",
-                                 sites.size(), diameters_m.size()));
-  std::stable_sort(sites.begin(), sites.end(), [](const Vec3& a, const Vec3& b) {
-    if (a.y() != b.y()) return a.y() < b.y();
-    if (a.x() != b.x()) return a.x() < b.x();
-    return a.z() < b.z();
-  });
+  sites.reserve(diameters_m.size());
+  for (long long iy = -l.nr; iy <= l.nr && sites.size() < diameters_m.size(); ++iy) {
+    const long long half = row_half_width(l, iy);
+    const double y = static_cast<double>(iy) * l.spacing_m;
+    for (long long ix = -half; ix <= half && sites.size() < diameters_m.size(); ++ix)
+      for (long long iz = 0; iz < l.nz && sites.size() < diameters_m.size(); ++iz)
+        sites.emplace_back(static_cast<double>(ix) * l.spacing_m, y,
+                           l.z_lo_m + static_cast<double>(iz) * l.spacing_m);
+  }
 
   // Jitter breaks the lattice symmetry; each ball moves less than gap/2, so none overlap.
   std::mt19937_64 rng(s.seed + 7919u);

@@ -4,6 +4,7 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/sim/limits.hpp"
 
 namespace millsim::sim {
 
@@ -50,6 +51,7 @@ Scenario build_scenario(const config::Config& c) {
   s.end_time_s = c.real("run.end_time_s");
   s.seed = static_cast<unsigned>(c.integer("run.seed"));
   s.threads = static_cast<int>(c.integer("run.threads"));
+  s.max_steps = c.integer("run.max_steps");
 
   // Geometry.
   s.drum.inner_diameter_m = c.real("mill.inner_diameter_m");
@@ -196,6 +198,11 @@ Scenario build_scenario(const config::Config& c) {
   s.output.torque_full_rate = c.boolean("output.torque_full_rate");
   s.output.energy_interval_s = c.real("output.energy_interval_s");
   s.output.progress_interval_s = c.real("output.progress_interval_s");
+
+  // Absurd but well-typed: a charge too large for the machine or the grids, a time step beyond
+  // the stability limit, a run of too many steps. Refused here, before anything is allocated.
+  check_run_size(s);
+  check_time_step_settings(s);
   return s;
 }
 

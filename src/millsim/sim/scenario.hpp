@@ -51,6 +51,7 @@ struct Scenario {
   double end_time_s = 0.0;
   unsigned seed = 1;
   int threads = 0;
+  long long max_steps = 10'000'000'000;  // refuse runs of more time steps (run.max_steps)
 
   geometry::DrumSpec drum;
   std::filesystem::path liner_stl;  // empty: parametric

@@ -61,7 +61,7 @@ TEST(Config, WrongType) {
 
 TEST(Config, OutOfRangeGivesRangeAndUnit) {
   expect_input_error("[mill]\ninner_diameter_m = -1\n", {"mill.inner_diameter_m", "-1", "m"});
-  expect_input_error("[balls]\ndensity_kg_m3 = 0\n", {"balls.density_kg_m3", "(0,"});
+  expect_input_error("[balls]\ndensity_kg_m3 = 0\n", {"balls.density_kg_m3", "[1,"});
   expect_input_error("[contact.ball_ball]\nrestitution = 1.5\n", {"restitution", "1.5"});
 }
 

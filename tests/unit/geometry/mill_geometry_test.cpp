@@ -440,5 +440,17 @@ TEST(DrumSpecErrors, TallRectangularBarsOverlapAtTheTopFirst) {
   expect_error([&] { build_drum(spec); }, "overlap");
 }
 
+TEST(DrumSpecErrors, TopWiderThanTheChordOfTheShellIsRefused) {
+  // A bar 0.012 m high in a 0.15 m radius drum: the shell's chord at its top is
+  // 2 √(0.15² − 0.138²) = 0.1176 m. A wider top has its corners outside the drum.
+  DrumSpec spec = lab_mill();
+  spec.lifters.count = 1;
+  spec.lifters.height_m = 0.012;
+  spec.lifters.width_m = 0.11;
+  EXPECT_NO_THROW(build_drum(spec));
+  spec.lifters.width_m = 0.2;
+  expect_error([&] { build_drum(spec); }, "lifters.width_m", "chord");
+}
+
 }  // namespace
 }  // namespace millsim::geometry

@@ -78,7 +78,46 @@ TEST(Charge, UniformDistributionFillsTheBedVolume) {
 }
 
 TEST(Charge, TooManyBallsIsRefusedBeforeAllocating) {
-  const auto s =
-      scenario({"mill.inner_diameter_m=20", "mill.length_m=50", "charge.diameter_m=0.001"});
-  EXPECT_THROW(millsim::sim::ball_diameters(s), millsim::InputError);
+  // build_scenario refuses it (src/millsim/sim/limits.cpp) ...
+  EXPECT_THROW(
+      scenario({"mill.inner_diameter_m=20", "mill.length_m=50", "charge.diameter_m=0.001"}),
+      millsim::InputError);
+  // ... and so does ball_diameters for a Scenario made by hand, even for a count beyond long long.
+  auto s = scenario({});
+  s.drum.inner_diameter_m = 20.0;
+  s.drum.length_m = 50.0;
+  for (const double d : {0.001, 1e-9}) {
+    s.charge.diameter_m = d;
+    try {
+      millsim::sim::ball_diameters(s);
+      ADD_FAILURE() << "no error for d = " << d;
+    } catch (const millsim::InputError& e) {
+      EXPECT_EQ(e.key(), "charge.filling_fraction");
+      EXPECT_NE(std::string(e.what()).find("charge.max_balls"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Charge, LatticeOfAHugeMillIsNotBuiltBeyondTheBallsPlaced) {
+  // A 20 m × 50 m mill with 20 mm balls holds ~2·10⁹ lattice sites; 100 balls need 100 of them.
+  auto s = scenario({});
+  s.drum.inner_diameter_m = 20.0;
+  s.drum.length_m = 50.0;
+  EXPECT_GT(millsim::sim::lattice_site_count(s, s.charge.diameter_m), 1e9);
+  const std::vector<double> d(100, s.charge.diameter_m);
+  const auto balls = millsim::sim::place_charge(s, d);
+  ASSERT_EQ(balls.size(), 100u);
+  // Lowest sites first: every ball sits in the bottom row of the lattice.
+  for (const auto& p : balls.position_m) EXPECT_LT(p.y(), -9.9);
+}
+
+TEST(Charge, LatticeSiteCountMatchesThePlacement) {
+  // The count place_charge checks against is the number of sites it would fill.
+  const auto s = scenario({"charge.filling_fraction=0.05"});
+  const double sites = millsim::sim::lattice_site_count(s, s.charge.diameter_m);
+  const std::vector<double> all(static_cast<std::size_t>(sites), s.charge.diameter_m);
+  EXPECT_EQ(millsim::sim::place_charge(s, all).size(), all.size());
+  std::vector<double> one_more = all;
+  one_more.push_back(s.charge.diameter_m);
+  EXPECT_THROW(millsim::sim::place_charge(s, one_more), millsim::InputError);
 }
