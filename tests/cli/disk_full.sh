@@ -8,7 +8,7 @@ bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 case="$src/cases/sala/dry.toml"
-args=(--quiet --end-time 0.6 --set charge.filling_fraction=0.008 --set contact.dt_fraction=0.2
+args=(--quiet --end-time 0.6 --set charge.filling_fraction=0.008 --set contact.dt_fraction=0.15
       --set drive.start_time_s=0 --set drive.ramp_time_s=0.1 --set analysis.settling_time_s=0.2
       --set output.vtk_interval_s=0 --set checkpoint.interval_s=0.05)
 

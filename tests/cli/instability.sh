@@ -26,9 +26,10 @@ expect_instability() {  # name, message fragments..., then -- and the extra argu
   echo "$name: $(cut -c1-150 "$tmp/$name.err")"
 }
 
-# The time step was chosen for impacts at 0.01 m/s; the balls hit at metres per second.
+# The time step was chosen for impacts at 0.01 m/s (the lowest speed accepted; set-up accepts the
+# step for that speed), but the balls hit at metres per second: their contacts are stiffer.
 expect_instability step "time step beyond the stability limit" "at t = " "ball " \
-  "contact.reference_speed_m_s" -- --set contact.reference_speed_m_s=0.01 --set contact.dt_fraction=0.2
+  "contact.reference_speed_m_s" -- --set contact.reference_speed_m_s=0.01 --set contact.dt_fraction=0.1
 
 # Balls of a soft rubber (E = 100 kPa) sink into each other.
 expect_instability overlap "overlap beyond the safe fraction" "at t = " "ball " \

@@ -7,7 +7,7 @@ bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 # 36 balls, one revolution averaged after 0.2 s; a checkpoint every 0.05 s of simulated time.
-args=(--quiet --set charge.filling_fraction=0.008 --set contact.dt_fraction=0.2
+args=(--quiet --set charge.filling_fraction=0.008 --set contact.dt_fraction=0.15
       --set drive.start_time_s=0 --set drive.ramp_time_s=0.1 --set analysis.settling_time_s=0.2
       --set output.vtk_interval_s=0.1 --set checkpoint.interval_s=0.05)
 case="$src/cases/sala/dry.toml"

@@ -161,6 +161,7 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
   if (f_normal < 0.0) f_normal = 0.0;  // no attraction
   out.normal_force_N = f_normal;
   out.normal_stiffness_N_m = k_n;
+  out.tangential_stiffness_N_m = k_t;
   out.dissipated_normal_J = (f_normal - f_elastic) * delta_rate * dt_s;
 
   // Tangential part: incremental spring with Coulomb limit (Cundall & Strack 1979).
@@ -216,6 +217,18 @@ ContactResult evaluate_contact(const PairLaw& law, const ContactKinematics& kin,
   out.work.rolling_Nm = out.rolling_torque_Nm;
   out.elastic_energy_J = e_normal + e_tangential + e_rolling;
   return out;
+}
+
+StabilityWeights stability_weights(const PairLaw& law) {
+  auto weight = [](double zeta) {
+    const double limit = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
+    return (2.0 / limit) * (2.0 / limit);
+  };
+  StabilityWeights w;
+  w.normal = weight(0.5 * law.damping_alpha);
+  w.tangential =
+      3.5 * weight(law.tangential_damping ? law.damping_alpha * std::sqrt(7.0 / 8.0) : 0.0);
+  return w;
 }
 
 }  // namespace millsim::dem

@@ -45,6 +45,18 @@ PairLaw make_pair_law(NormalLaw normal, RollingLaw rolling, const Material& a, c
 // Hertz: t_c = 2.868 (m*² / (R* E*² v))^(1/5) (Johnson 1985, eq. 11.24); linear: π √(m*/k).
 double contact_time_s(const PairLaw& law, double R_eff_m, double m_eff_kg, double speed_m_s);
 
+// Stability of velocity Verlet for the contact springs of a law. One spring-dashpot mode of angular
+// frequency ω and damping ratio ζ is stable while Δt ω < 2(√(1+ζ²) − ζ) (docs/theory.md §10). A
+// contact's normal mode has ω² = k_n/m*, ζ = α/2; its tangential mode without slip has
+// ω² = k_t/((2/7) m*) (the contact point of a solid sphere, translation plus rotation) and
+// ζ = α√(7/8) with tangential damping. The weights turn both into one figure: the run is stable
+// while Δt² · max(w_n k_n, w_t k_t)/m* < 4, with w = (2 / limit)² (w_t includes the 7/2).
+struct StabilityWeights {
+  double normal = 1.0;
+  double tangential = 3.5;
+};
+StabilityWeights stability_weights(const PairLaw& law);
+
 // Contact history carried from step to step (per ball pair, per ball-wall contact).
 struct ContactHistory {
   Vec3 tangential_spring_m = Vec3::Zero();  // ξ, elastic tangential displacement
@@ -92,7 +104,8 @@ struct ContactResult {
   Vec3 rolling_torque_Nm = Vec3::Zero();
   ContactWork work;
   double normal_force_N = 0.0;    // magnitude of the normal part, ≥ 0
-  double normal_stiffness_N_m = 0.0;  // k_n = dF_e/dδ at this overlap (for the stability check)
+  double normal_stiffness_N_m = 0.0;      // k_n = dF_e/dδ at this overlap (stability check)
+  double tangential_stiffness_N_m = 0.0;  // k_t of the no-slip spring at this overlap
   double elastic_energy_J = 0.0;  // normal + tangential + rolling springs, end of step
   // The same dissipation booked with the velocities passed in (those at the force evaluation):
   // first-order accurate in Δt; DemSystem books contact_dissipation() after the final kick.

@@ -75,6 +75,8 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   dissipated_rolling_.assign(n, 0.0);
   overlap_ratio_.assign(n, 0.0);
   contact_omega2_.assign(n, 0.0);
+  ball_ball_weights_ = stability_weights(ball_ball_);
+  ball_wall_weights_ = stability_weights(ball_wall_);
 }
 
 void DemSystem::set_wall_motion(double angle_rad, double omega_rad_s) {
@@ -210,7 +212,10 @@ void DemSystem::pair_forces(std::size_t i) {
       pair_work_[k] = r.work;
       pair_arm_[k] = {ai, aj};
       overlap_ratio_[i] = std::max(overlap_ratio_[i], overlap / std::min(ri, rj));
-      contact_omega2_[i] = std::max(contact_omega2_[i], r.normal_stiffness_N_m / kin.m_eff_kg);
+      contact_omega2_[i] = std::max(
+          contact_omega2_[i], std::max(ball_ball_weights_.normal * r.normal_stiffness_N_m,
+                                       ball_ball_weights_.tangential * r.tangential_stiffness_N_m) /
+                                  kin.m_eff_kg);
     }
   }
 }
@@ -375,7 +380,10 @@ void DemSystem::wall_forces(std::size_t b) {
     slot.work = r.work;
     slot.point_lab = p;
     overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
-    contact_omega2_[b] = std::max(contact_omega2_[b], r.normal_stiffness_N_m / kin.m_eff_kg);
+    contact_omega2_[b] = std::max(
+        contact_omega2_[b], std::max(ball_wall_weights_.normal * r.normal_stiffness_N_m,
+                                     ball_wall_weights_.tangential * r.tangential_stiffness_N_m) /
+                                kin.m_eff_kg);
   }
   wall_slot_count_[wall_buffer_][b] = static_cast<std::uint8_t>(new_count);
   // Contacts that ended take their spring energy with them: book it as dissipated.
@@ -494,10 +502,11 @@ void DemSystem::check_state() const {
       const double omega = std::sqrt(contact_omega2_[b]);
       throw InstabilityError(fmt::format(
           "time step beyond the stability limit: at t = {:.6g} s (step {}) a contact of ball {} "
-          "has the stiffness k_n/m* = ({:.4g} rad/s)^2, so velocity Verlet needs dt < 2/omega = "
-          "{:.4g} s and the run stops above {} of that ({:.4g} s); dt is {:.4g} s. The impacts are "
-          "harder than the time step was chosen for: raise contact.reference_speed_m_s to the "
-          "fastest impact speed, or reduce contact.dt_fraction (or contact.dt_s)",
+          "is so stiff (damped normal or tangential spring at its current overlap, effective "
+          "omega = {:.4g} rad/s) that velocity Verlet needs dt < 2/omega = {:.4g} s; the run stops "
+          "above {} of that ({:.4g} s) and dt is {:.4g} s. The impacts are harder than the time "
+          "step was chosen for: raise contact.reference_speed_m_s to the fastest impact speed, or "
+          "reduce contact.dt_fraction (or contact.dt_s)",
           t, steps_, b, omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
     }
   }

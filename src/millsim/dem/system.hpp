@@ -31,9 +31,11 @@ struct DemSettings {
   // than its radius outside it has passed through a wall and stops the run. Radius 0: no check.
   double containment_radius_m = 0.0;
   double containment_z_min_m = 0.0, containment_z_max_m = 0.0;
-  // Velocity Verlet is stable for a spring of angular frequency ω while Δt·ω < 2; the run stops
-  // when the stiffest contact (k_n/m* at its current overlap) passes this fraction of that limit.
-  double stability_fraction = 0.8;
+  // Velocity Verlet is stable for a damped contact spring while Δt·ω < 2(√(1+ζ²) − ζ); the run
+  // stops when the stiffest contact mode (normal or tangential, at its current overlap) passes
+  // this fraction of that limit. Set-up refuses time steps beyond 0.8 of it at the reference
+  // impact speed (sim/limits.hpp), so 0.9 stops only impacts harder than the step was chosen for.
+  double stability_fraction = 0.9;
 };
 
 // Load the balls put on one wall surface during the last force evaluation (lab frame).
@@ -179,7 +181,10 @@ class DemSystem {
   // Running per-ball energy ledgers (summed only when asked, in a fixed order).
   std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
   std::vector<double> overlap_ratio_;   // worst overlap / radius of the last evaluation
-  std::vector<double> contact_omega2_;  // largest k_n/m* of the ball's contacts, last evaluation
+  // Largest weighted ω² (stability_weights) of the ball's contacts in the last evaluation: the
+  // step is stable while Δt² times it stays below 4.
+  std::vector<double> contact_omega2_;
+  StabilityWeights ball_ball_weights_, ball_wall_weights_;
   double drive_torque_Nm_ = 0.0;
   double drive_work_J_ = 0.0;
   std::vector<WallLoad> wall_loads_;

@@ -19,6 +19,7 @@
 #include "millsim/io/torque_csv.hpp"
 #include "millsim/io/vtk.hpp"
 #include "millsim/sim/charge.hpp"
+#include "millsim/sim/limits.hpp"
 #include "millsim/sim/summary_keys.hpp"
 
 namespace millsim::sim {
@@ -106,6 +107,7 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   const double tc = std::min(dem::contact_time_s(bb, 0.5 * r_min, 0.5 * m_min, v_ref),
                              dem::contact_time_s(bw, r_min, m_min, v_ref));
   const double dt = s.dt_s.value_or(s.dt_fraction * tc);
+  check_time_step(s, tc, dt);  // stability for t_c, sampling interval, run.max_steps
 
   dem::DemSettings settings;
   settings.dt_s = dt;

@@ -91,8 +91,9 @@ TEST(Instability, ABallOutsideTheWallsHasLeftTheMill) {
 TEST(Instability, AStepTooLongForTheContactStiffnessIsRefused) {
   // Two 20 mm steel balls colliding at 4 m/s. Hertz: k_n = 2 E* a, a = sqrt(R* δ); at the peak
   // overlap δ_max = (15 m* v² / (16 E* sqrt(R*)))^(2/5) = 6.3e-5 m, k_n/m* = (8.7e4 rad/s)²
-  // (E* = 110 GPa, R* = 5 mm, m* = 16.3 g), so 2/ω = 2.3e-5 s (contact time 4.6e-5 s). A 2.1e-5 s
-  // step is past 0.8 of that limit; a 5e-7 s step is far inside it.
+  // (E* = 110 GPa, R* = 5 mm, m* = 16.3 g): the undamped normal spring alone needs
+  // dt < 2/ω = 2.3e-5 s (contact time 4.6e-5 s); the damped tangential spring, stiffer on its
+  // (2/7) m*, needs less. A 2.1e-5 s step is past the limit; a 5e-7 s step is far inside it.
   for (double dt : {5e-7, 2.1e-5}) {
     DemSystem dem = two_balls(dt);
     dem.mutable_balls().velocity_m_s[0] = Vec3(2.0, 0.0, 0.0);
