@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <istream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -41,8 +42,9 @@ constexpr std::size_t kSniffBytes = 4096;
 // Longest piece of a bad token quoted back in an error message.
 constexpr std::size_t kMaxQuotedChars = 40;
 
-[[noreturn]] void fail(const fs::path& path, std::string_view what) {
-  throw Error(fmt::format("STL file '{}': {}", path.string(), what));
+// `source` names the file (or stream) in the message.
+[[noreturn]] void fail(std::string_view source, std::string_view what) {
+  throw Error(fmt::format("STL file '{}': {}", source, what));
 }
 
 // Corners as read (three per triangle, already scaled), before welding.
@@ -128,11 +130,12 @@ void split(std::string_view line, std::vector<std::string_view>& tokens) {
 
 class AsciiReader {
  public:
-  AsciiReader(const fs::path& path, double scale_to_m) : path_(path), scale_to_m_(scale_to_m) {}
+  // Reads from the current position of `in` to its end.
+  AsciiReader(std::istream& in, std::string_view source, double scale_to_m)
+      : in_(in), path_(source), scale_to_m_(scale_to_m) {}
 
   RawTriangles read() {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail(path_, "cannot be opened for reading (check the permissions)");
+    std::istream& in = in_;
     std::string line;
     std::vector<std::string_view> tokens;
     while (std::getline(in, line)) {
@@ -249,7 +252,7 @@ class AsciiReader {
 
   void finish() const {
     if (state_ == State::in_solid) {
-      spdlog::warn("STL file '{}': no 'endsolid' at the end of the file", path_.string());
+      spdlog::warn("STL file '{}': no 'endsolid' at the end of the file", path_);
     } else if (state_ != State::before_solid) {
       fail(path_,
            fmt::format("ASCII STL ends inside a facet at line {} (truncated file?)", line_number_));
@@ -258,7 +261,8 @@ class AsciiReader {
     }
   }
 
-  const fs::path& path_;
+  std::istream& in_;
+  std::string_view path_;
   double scale_to_m_;
   RawTriangles raw_;
   State state_ = State::before_solid;
@@ -269,10 +273,11 @@ class AsciiReader {
   std::array<Vec3, 3> corners_m_;
 };
 
-RawTriangles read_binary(const fs::path& path, std::uint32_t count, double scale_to_m) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot be opened for reading (check the permissions)");
+RawTriangles read_binary(std::istream& in, std::string_view path, std::uint32_t count,
+                         double scale_to_m) {
+  in.clear();
   in.seekg(static_cast<std::streamoff>(kPreambleBytes));
+  if (!in) fail(path, "cannot seek to the first triangle");
   RawTriangles raw;
   // The caller checked the count against the file size, so this is bounded by the file.
   raw.corners_m.reserve(3 * static_cast<std::size_t>(count));
@@ -303,23 +308,14 @@ RawTriangles read_binary(const fs::path& path, std::uint32_t count, double scale
   return raw;
 }
 
-// Tells the format from the file's size and first bytes and reads the triangles.
-RawTriangles read_raw(const fs::path& path, double scale_to_m) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) fail(path, "file not found");
-  if (fs::is_directory(status)) fail(path, "is a directory, not an STL file");
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) fail(path, fmt::format("cannot determine the file size ({})", ec.message()));
+// Tells the format from the size and first bytes of the stream (`size` bytes from position 0)
+// and reads the triangles. Every allocation is bounded by `size`.
+RawTriangles read_raw(std::istream& in, std::uintmax_t size, std::string_view path,
+                      double scale_to_m) {
   if (size == 0) fail(path, "file is empty");
-
   std::string head(static_cast<std::size_t>(std::min<std::uintmax_t>(size, kSniffBytes)), '\0');
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, "cannot be opened for reading (check the permissions)");
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    if (in.gcount() != static_cast<std::streamsize>(head.size())) fail(path, "read error");
-  }
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (in.gcount() != static_cast<std::streamsize>(head.size())) fail(path, "read error");
 
   std::optional<std::uint32_t> count;
   std::uintmax_t expected_size = 0;
@@ -341,17 +337,19 @@ RawTriangles read_raw(const fs::path& path, double scale_to_m) {
 
   if (text) {
     try {
-      return AsciiReader(path, scale_to_m).read();
+      in.clear();
+      in.seekg(0);
+      return AsciiReader(in, path, scale_to_m).read();
     } catch (const Error&) {
       // A binary file whose header is text starting with "solid" and whose size fits its count.
       if (!binary_size_matches || *count == 0 || *count > kMaxStlTriangles) throw;
       spdlog::info("STL file '{}': not valid ASCII; reading it as binary (size fits {} triangles)",
-                   path.string(), *count);
+                   path, *count);
     }
   }
   if (binary_size_matches) {
     check_count();
-    return read_binary(path, *count, scale_to_m);
+    return read_binary(in, path, *count, scale_to_m);
   }
   if (!count) {
     fail(path, fmt::format("is {} bytes: too short for binary STL (84-byte minimum) and does not "
@@ -384,29 +382,31 @@ void check_writable(const TriangleMesh& mesh, const fs::path& path) {
   try {
     validate(mesh);
   } catch (const Error& e) {
-    fail(path, fmt::format("cannot write: {}", e.what()));
+    fail(path.string(), fmt::format("cannot write: {}", e.what()));
   }
   if (mesh.triangles.size() > std::numeric_limits<std::uint32_t>::max()) {
-    fail(path, fmt::format("cannot write {} triangles: binary STL holds at most 2^32 - 1",
-                           mesh.triangles.size()));
+    fail(path.string(), fmt::format("cannot write {} triangles: binary STL holds at most 2^32 - 1",
+                                    mesh.triangles.size()));
   }
 }
 
 void close_or_fail(std::ofstream& out, const fs::path& path) {
   out.close();
-  if (!out) fail(path, "write failed (disk full or no permission?)");
+  if (!out) fail(path.string(), "write failed (disk full or no permission?)");
 }
 
-}  // namespace
-
-TriangleMesh read_stl(const fs::path& path, double scale_to_m, double weld_tolerance_m) {
+void check_read_settings(std::string_view path, double scale_to_m, double weld_tolerance_m) {
   if (!std::isfinite(scale_to_m) || scale_to_m <= 0.0) {
     fail(path, fmt::format("scale {} must be finite and > 0", scale_to_m));
   }
   if (!std::isfinite(weld_tolerance_m) || weld_tolerance_m < 0.0) {
     fail(path, fmt::format("weld tolerance {} m must be finite and >= 0", weld_tolerance_m));
   }
-  RawTriangles raw = read_raw(path, scale_to_m);
+}
+
+// Turns the corners read from `path` into a welded mesh called `name`.
+TriangleMesh weld_mesh(RawTriangles raw, std::string_view path, std::string name,
+                       double weld_tolerance_m) {
   const std::size_t triangle_count = raw.corners_m.size() / 3;
   if (triangle_count == 0) fail(path, "contains no triangles");
   if (raw.normals_given > 0 && 2 * raw.normals_disagreeing > raw.normals_given) {
@@ -414,11 +414,11 @@ TriangleMesh read_stl(const fs::path& path, double scale_to_m, double weld_toler
         "STL file '{}': the vertex order of {} of {} triangles disagrees with their "
         "stored normals; millsim follows the vertex order ((b - a) x (c - a) points to "
         "the balls), so check the orientation",
-        path.string(), raw.normals_disagreeing, raw.normals_given);
+        path, raw.normals_disagreeing, raw.normals_given);
   }
 
   TriangleMesh mesh;
-  mesh.name = path.stem().string();
+  mesh.name = std::move(name);
   mesh.nodes_m = std::move(raw.corners_m);
   mesh.triangles.resize(triangle_count);
   for (std::size_t t = 0; t < triangle_count; ++t) {
@@ -436,16 +436,46 @@ TriangleMesh read_stl(const fs::path& path, double scale_to_m, double weld_toler
                            triangle_count, weld_tolerance_m));
   }
   if (dropped > 0) {
-    spdlog::warn("STL file '{}': dropped {} zero-area triangles of {}", path.string(), dropped,
+    spdlog::warn("STL file '{}': dropped {} zero-area triangles of {}", path, dropped,
                  triangle_count);
   }
   return mesh;
 }
 
+}  // namespace
+
+TriangleMesh read_stl(const fs::path& path, double scale_to_m, double weld_tolerance_m) {
+  const std::string source = path.string();
+  check_read_settings(source, scale_to_m, weld_tolerance_m);
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) fail(source, "file not found");
+  if (fs::is_directory(status)) fail(source, "is a directory, not an STL file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) fail(source, fmt::format("cannot determine the file size ({})", ec.message()));
+  if (size == 0) fail(source, "file is empty");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(source, "cannot be opened for reading (check the permissions)");
+  RawTriangles raw = read_raw(in, size, source, scale_to_m);
+  return weld_mesh(std::move(raw), source, path.stem().string(), weld_tolerance_m);
+}
+
+TriangleMesh read_stl(std::istream& in, std::string_view source, double scale_to_m,
+                      double weld_tolerance_m) {
+  check_read_settings(source, scale_to_m, weld_tolerance_m);
+  in.seekg(0, std::ios::end);
+  const std::istream::pos_type end = in.tellg();
+  in.seekg(0);
+  if (!in || end < 0) fail(source, "cannot determine the size of the stream (not seekable)");
+  const auto size = static_cast<std::uintmax_t>(static_cast<std::streamoff>(end));
+  RawTriangles raw = read_raw(in, size, source, scale_to_m);
+  return weld_mesh(std::move(raw), source, fs::path(source).stem().string(), weld_tolerance_m);
+}
+
 void write_stl_binary(const TriangleMesh& mesh, const fs::path& path) {
   check_writable(mesh, path);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail(path, "cannot be opened for writing");
+  if (!out) fail(path.string(), "cannot be opened for writing");
   // The header must not start with "solid", or readers may take the file for ASCII.
   std::array<unsigned char, kPreambleBytes> preamble{};
   const std::string header = fmt::format("millsim binary STL: {}", mesh.name);
@@ -480,7 +510,7 @@ void write_stl_binary(const TriangleMesh& mesh, const fs::path& path) {
 void write_stl_ascii(const TriangleMesh& mesh, const fs::path& path) {
   check_writable(mesh, path);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) fail(path, "cannot be opened for writing");
+  if (!out) fail(path.string(), "cannot be opened for writing");
   const std::string name = solid_name(mesh);
   fmt::memory_buffer text;
   fmt::format_to(std::back_inserter(text), "solid {}\n", name);

@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <iosfwd>
+#include <string_view>
 
 #include "millsim/geometry/surface.hpp"
 
@@ -23,6 +25,12 @@ inline constexpr std::size_t kMaxStlTriangles = 50'000'000;
 // file whose size does not match its triangle count, an ASCII syntax error (with the line number),
 // non-finite coordinates, no triangles, or more than kMaxStlTriangles triangles.
 TriangleMesh read_stl(const std::filesystem::path& path, double scale_to_m = 1.0,
+                      double weld_tolerance_m = 1e-9);
+
+// Reads an STL held in a seekable stream, from its beginning to its end, exactly as read_stl of
+// a file; `source` names it in error messages and its stem names the mesh (e.g. "liner.stl").
+// The entry point for in-memory data (the fuzz tests feed bytes through std::istringstream).
+TriangleMesh read_stl(std::istream& in, std::string_view source, double scale_to_m = 1.0,
                       double weld_tolerance_m = 1e-9);
 
 // Writes a binary STL (little-endian, float coordinates, header not starting with "solid").

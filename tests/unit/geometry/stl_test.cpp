@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,25 @@ TEST_F(StlTest, BinaryWhoseHeaderStartsWithSolidIsReadAsBinary) {
   const TriangleMesh mesh = read_stl(path);
   ASSERT_EQ(mesh.triangles.size(), 1U);
   EXPECT_NEAR(surface_area_m2(mesh), 0.5, 1e-15);
+}
+
+// The in-memory entry point (used by the fuzz tests) reads exactly what the file reader reads,
+// ASCII and binary, and names its source in errors.
+TEST_F(StlTest, StreamReaderMatchesTheFileReader) {
+  const std::vector<float> floats = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+  for (const std::string& bytes :
+       {std::string(kSquareAscii), binary_stl("solid exported by CAD", 1, floats)}) {
+    const TriangleMesh from_file = read_stl(write_file("same.stl", bytes), 1e-3);
+    std::istringstream in(bytes);
+    const TriangleMesh from_stream = read_stl(in, "memory/same.stl", 1e-3);
+    EXPECT_EQ(from_stream.name, "same");
+    EXPECT_EQ(from_stream.nodes_m.size(), from_file.nodes_m.size());
+    expect_same_triangles(from_file, from_stream, 0.0);
+  }
+  std::istringstream empty{std::string()};
+  expect_error([&] { read_stl(empty, "memory/empty.stl"); }, "memory/empty.stl", "empty");
+  std::istringstream cut(binary_stl("x", 2, floats));
+  expect_error([&] { read_stl(cut, "memory/cut.stl"); }, "memory/cut.stl", "truncated");
 }
 
 TEST_F(StlTest, WeldToleranceMergesNearlyCoincidentCorners) {
