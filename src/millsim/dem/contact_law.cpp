@@ -1,5 +1,7 @@
 #include "millsim/dem/contact_law.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "millsim/core/constants.hpp"
@@ -79,10 +81,12 @@ double restitution_for_damping(NormalLaw law, double alpha) {
 }
 
 double damping_for_restitution(NormalLaw law, double restitution) {
-  if (!(restitution > 0.0 && restitution <= 1.0))
-    throw InputError("restitution", std::to_string(restitution), "a value in (0, 1]");
+  if (!(restitution >= kMinRestitution && restitution <= 1.0))
+    throw InputError("restitution", fmt::format("{}", restitution),
+                     fmt::format("a value in [{}, 1]", kMinRestitution));
   if (restitution == 1.0) return 0.0;
   double lo = 0.0, hi = 1.0;
+  // e(α) falls monotonically, so the bracket is found (α < 128 for e >= kMinRestitution).
   while (restitution_for_damping(law, hi) > restitution) hi *= 2.0;
   for (int it = 0; it < 50; ++it) {
     const double mid = 0.5 * (lo + hi);

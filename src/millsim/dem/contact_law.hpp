@@ -23,7 +23,13 @@ std::string to_string(RollingLaw law);
 // with the total force clipped at zero (no attraction) exactly as the contact law does, and invert
 // e(α) by bisection, so the realised restitution equals the input at any speed.
 double restitution_for_damping(NormalLaw law, double alpha);
-double damping_for_restitution(NormalLaw law, double restitution);
+double damping_for_restitution(NormalLaw law, double restitution);  // InputError outside range
+
+// The lowest restitution damping_for_restitution accepts. The damping needed grows as α ~ 1/√e
+// (α ≈ 90 at 1e-4) and the heavily overdamped collisions take ever longer to integrate: e = 1e-8
+// did not finish in a minute (a fuzz-test finding). No ball-mill contact is that plastic
+// (measured restitutions are 0.1 to 0.9).
+inline constexpr double kMinRestitution = 1e-4;
 
 // Everything a law needs to know about one material pair; built once per pair at set-up.
 struct PairLaw {

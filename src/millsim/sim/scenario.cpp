@@ -79,7 +79,8 @@ Scenario build_scenario(const config::Config& c) {
   if (!stl.empty()) {
     s.liner_stl = std::filesystem::path(stl).is_absolute() ? std::filesystem::path(stl)
                                                            : c.source().parent_path() / stl;
-    if (!std::filesystem::exists(s.liner_stl))
+    std::error_code ec;  // a path the OS refuses (name too long, ...) is not found, not a throw
+    if (!std::filesystem::exists(s.liner_stl, ec))
       throw InputError("mill.liner_stl", "\"" + stl + "\"",
                        "an existing STL file (looked for " + s.liner_stl.string() + ")");
   }

@@ -61,6 +61,18 @@ TEST(DampingForRestitution, RejectsRestitutionOutsideZeroToOne) {
   }
 }
 
+// A vanishing restitution would need an unbounded damping whose integration never ends (the
+// fuzz tests found 5e-324 hanging the scenario check): it is refused, the minimum still solved.
+TEST(DampingForRestitution, RefusesRestitutionBelowTheMinimum) {
+  for (NormalLaw law : {NormalLaw::hertz, NormalLaw::linear}) {
+    for (double e : {5e-324, 1e-300, 1e-8, 0.5 * kMinRestitution}) {
+      EXPECT_THROW(damping_for_restitution(law, e), millsim::InputError) << e;
+    }
+    const double alpha = damping_for_restitution(law, kMinRestitution);
+    EXPECT_NEAR(restitution_for_damping(law, alpha), kMinRestitution, kInversionTolerance);
+  }
+}
+
 // Linear spring-dashpot m x'' = -k x - c x', ζ = c / (2 √(m k)), α = c / √(m k) = 2ζ. The law
 // clips the total force at zero, so the spheres separate when k x + c x' = 0, before x = 0; the
 // exact restitution is then (Schwager & Pöschel 2007, Granular Matter 9:465, eq. 24):

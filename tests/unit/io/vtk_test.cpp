@@ -91,7 +91,8 @@ struct Vtp {
     EXPECT_EQ(bytes % sizeof(T), 0u);
     EXPECT_LE(offset + sizeof bytes + bytes, appended.size());
     std::vector<T> out(bytes / sizeof(T));
-    std::memcpy(out.data(), appended.data() + offset + sizeof bytes, bytes);
+    // An empty vector's data() may be null: memcpy with null is undefined even for 0 bytes.
+    if (bytes > 0) std::memcpy(out.data(), appended.data() + offset + sizeof bytes, bytes);
     return out;
   }
 };
