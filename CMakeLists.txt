@@ -9,6 +9,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MILLSIM_WERROR "Treat compiler warnings as errors" OFF)
 option(MILLSIM_BUILD_TESTS "Build unit and verification tests" ON)
 option(MILLSIM_BUILD_BENCH "Build throughput benchmarks" ON)
+# The sanitizer builds (presets asan, tsan, fuzz) turn these off to build only what they run: with
+# all three OFF, only the library and the unit tests (and the fuzz replay test) are built.
+option(MILLSIM_BUILD_APP "Build the millsim command line and its tests (label cli)" ON)
+option(MILLSIM_BUILD_VERIFICATION "Build the verification tests (label verification)" ON)
+option(MILLSIM_BUILD_FUZZERS "Build the libFuzzer targets tests/fuzz (clang; preset fuzz)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -34,12 +39,14 @@ target_compile_definitions(millsim_lib PUBLIC MILLSIM_VERSION="${PROJECT_VERSION
 target_link_libraries(millsim_lib PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
                                          OpenMP::OpenMP_CXX PkgConfig::TOMLPP)
 
-add_executable(millsim app/main.cpp)
-target_compile_options(millsim PRIVATE ${MILLSIM_WARNINGS})
-target_link_libraries(millsim PRIVATE millsim_lib CLI11::CLI11)
-target_compile_definitions(millsim PRIVATE MILLSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
+if(MILLSIM_BUILD_APP)
+  add_executable(millsim app/main.cpp)
+  target_compile_options(millsim PRIVATE ${MILLSIM_WARNINGS})
+  target_link_libraries(millsim PRIVATE millsim_lib CLI11::CLI11)
+  target_compile_definitions(millsim PRIVATE MILLSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
+endif()
 
-if(MILLSIM_BUILD_TESTS)
+if(MILLSIM_BUILD_TESTS OR MILLSIM_BUILD_FUZZERS)
   enable_testing()
   add_subdirectory(tests)
 endif()

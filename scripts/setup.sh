@@ -7,6 +7,9 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib
+  # Sanitizer and fuzz builds (scripts/sanitize.sh): clang, its sanitizer and libFuzzer runtimes,
+  # LLVM libomp with the Archer tool for ThreadSanitizer, llvm-symbolizer for readable reports.
+  clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
 )
 if [[ "${MILLSIM_WITH_PEERS:-0}" == "1" ]]; then
   packages+=(liggghts)

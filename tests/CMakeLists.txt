@@ -19,7 +19,7 @@ endforeach()
 
 # Verification tests: physics against analytic or published references.
 file(GLOB VERIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
-if(VERIFICATION_SOURCES)
+if(VERIFICATION_SOURCES AND MILLSIM_BUILD_VERIFICATION)
   add_executable(verification ${VERIFICATION_SOURCES})
   target_compile_options(verification PRIVATE ${MILLSIM_WARNINGS})
   target_link_libraries(verification PRIVATE millsim_lib GTest::gtest_main)
@@ -29,8 +29,28 @@ endif()
 
 # Command-line tests: the real binary on real and broken scenarios.
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
-foreach(script ${CLI_TESTS})
-  get_filename_component(name ${script} NAME_WE)
-  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:millsim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
-endforeach()
+if(MILLSIM_BUILD_APP)
+  foreach(script ${CLI_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:millsim> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+  endforeach()
+endif()
+
+# ThreadSanitizer canary (tsan preset only): a race-free and a racy parallel_for, to show that
+# TSan with Archer reports real races and no false ones (tests/sanitizers/tsan_canary.cpp).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")
+  add_executable(tsan_canary sanitizers/tsan_canary.cpp)
+  target_link_libraries(tsan_canary PRIVATE millsim_lib)
+  add_test(NAME tsan.canary_clean COMMAND tsan_canary clean)
+  add_test(NAME tsan.canary_race COMMAND tsan_canary race)
+  set_tests_properties(tsan.canary_clean PROPERTIES LABELS tsan
+                       PASS_REGULAR_EXPRESSION "Archer detected OpenMP application with TSan"
+                       FAIL_REGULAR_EXPRESSION "ThreadSanitizer")
+  set_tests_properties(tsan.canary_race PROPERTIES LABELS tsan
+                       PASS_REGULAR_EXPRESSION "WARNING: ThreadSanitizer: data race")
+endif()
+
+# Hostile input: corpus replay and deterministic mutations (label fuzz), and with
+# MILLSIM_BUILD_FUZZERS the libFuzzer targets.
+add_subdirectory(fuzz)
