@@ -68,10 +68,11 @@ void add_material(Schema& s, const std::string& section, const std::string& what
 }
 
 void add_pair(Schema& s, const std::string& section, const std::string& what) {
-  s.add(real(section + ".restitution", "0.5", "-", 0.0, 1.0,
+  // The lower bound is dem::kMinRestitution (below it the damping solve does not converge in
+  // reasonable time; config_test checks the two agree).
+  s.add(real(section + ".restitution", "0.5", "-", 1e-4, 1.0,
              "Normal coefficient of restitution of " + what +
-                 " collisions; realised exactly at any impact speed (see docs/theory.md).",
-             true));
+                 " collisions; realised exactly at any impact speed (see docs/theory.md)."));
   s.add(real(section + ".sliding_friction", "0.3", "-", 0.0, 10.0,
              "Coulomb sliding friction coefficient μ of " + what + " contacts."));
   s.add(real(section + ".rolling_friction", "0.0", "-", 0.0, 1.0,

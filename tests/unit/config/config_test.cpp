@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "millsim/config/config.hpp"
+#include "millsim/dem/contact_law.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/sim/scenario.hpp"
 
@@ -119,4 +120,14 @@ TEST(Docs, InputReferenceIsUpToDate) {
   EXPECT_EQ(ss.str(), millsim::config::scenario_schema().markdown())
       << "docs/input-reference.md is stale: regenerate it with `millsim keys > "
          "docs/input-reference.md`";
+}
+
+TEST(Config, RestitutionRangeIsWhatTheDampingSolveAccepts) {
+  const auto& schema = millsim::config::scenario_schema();
+  for (const char* key : {"contact.ball_ball.restitution", "contact.ball_liner.restitution"}) {
+    const auto* spec = schema.find(key);
+    ASSERT_NE(spec, nullptr) << key;
+    EXPECT_EQ(spec->min, millsim::dem::kMinRestitution) << key;
+    EXPECT_FALSE(spec->min_exclusive) << key;
+  }
 }
