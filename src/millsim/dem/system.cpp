@@ -143,14 +143,7 @@ void DemSystem::rebuild_neighbours() {
   partner_ = std::move(partner);
   pair_history_ = std::move(history);
 
-  // Reverse index: for each ball b, the pairs (i, b) with i < b, in increasing i.
-  reverse_start_.assign(n + 1, 0);
-  for (Index j : partner_) ++reverse_start_[j + 1];
-  for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
-  reverse_pair_.resize(partner_.size());
-  std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
+  build_reverse_index();
 
   const std::size_t pairs = partner_.size();
   pair_force_.assign(pairs, Vec3::Zero());
@@ -162,6 +155,18 @@ void DemSystem::rebuild_neighbours() {
   pair_arm_.assign(pairs, {0.0, 0.0});
   position_at_build_ = balls_.position_m;
   ++rebuilds_;
+}
+
+void DemSystem::build_reverse_index() {
+  // For each ball b, the pairs (i, b) with i < b, in increasing i.
+  const std::size_t n = balls_.size();
+  reverse_start_.assign(n + 1, 0);
+  for (Index j : partner_) ++reverse_start_[j + 1];
+  for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
+  reverse_pair_.resize(partner_.size());
+  std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
 }
 
 void DemSystem::pair_forces(std::size_t i) {
@@ -708,14 +713,7 @@ void DemSystem::restore(DemState s) {
   pair_active_ = std::move(s.pair_active);
   pair_work_ = std::move(s.pair_work);
   pair_arm_ = std::move(s.pair_arm);
-  // Reverse index, as rebuild_neighbours() makes it.
-  reverse_start_.assign(n + 1, 0);
-  for (Index j : partner_) ++reverse_start_[j + 1];
-  for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
-  reverse_pair_.resize(partner_.size());
-  std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
+  build_reverse_index();
   // The wall contacts go into the current buffer; the next evaluation reads them as last step's.
   for (std::size_t b = 0; b < n; ++b)
     for (int c = 0; c < kMaxWallContacts; ++c)

@@ -134,6 +134,7 @@ class DemSystem {
 
  private:
   void rebuild_neighbours();
+  void build_reverse_index();  // reverse_start_/reverse_pair_ from start_/partner_
   void compute_forces(bool final_kick);
   void pair_forces(std::size_t ball);
   void wall_forces(std::size_t ball);

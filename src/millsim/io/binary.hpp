@@ -28,13 +28,6 @@ class ByteWriter {
   void boolean(bool v) { u8(v ? 1 : 0); }
   void text(std::string_view s);
   void vec3(const Vec3& v);
-  // A whole array: its length, then each element by `put(element)`.
-  template <class T, class Put>
-  void array(std::string_view field, const std::vector<T>& values, Put put) {
-    name(field);
-    u64(values.size());
-    for (const T& v : values) put(*this, v);
-  }
   const std::string& bytes() const { return bytes_; }
 
  private:

@@ -305,7 +305,6 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     saved.energy_csv = {energy_csv->sync(), energy_csv->rows_written()};
     saved.series = series.entries();
     saved.wall_time_s = rs.wall_time_s + elapsed_s();
-    saved.restarts = rs.restarts;
     Checkpoint c;
     c.millsim_version = MILLSIM_VERSION;
     c.scenario_source = s.source;
