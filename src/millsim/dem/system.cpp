@@ -6,30 +6,18 @@
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
-#include "millsim/spatial/closest_point.hpp"
+#include "millsim/dem/wall_contact.hpp"
 
 namespace millsim::dem {
 
 namespace {
 
-constexpr int kMaxCandidates = 32;
 constexpr double kSkinFractionOfRadius = 0.1;
-// A new wall contact inherits the history of an old one whose contact point (body frame) lies
-// within this fraction of the radius: this carries friction across triangle boundaries.
-constexpr double kHistoryMatchFraction = 0.5;
 
-struct WallCandidate {
-  Index surface;
-  Index triangle;
-  spatial::Feature feature;
-  Index node_a, node_b;  // global node ids of the feature (edge: both; vertex: node_a)
-  Vec3 point_body;
-  Vec3 normal_body;  // from the wall towards the ball centre
-  double overlap_m;
-};
-
-bool triangle_has_node(const geometry::Triangle& t, Index node) {
-  return t[0] == node || t[1] == node || t[2] == node;
+// Normal impact energy ½ m* v_n² of a contact that has just begun (0 if it is not closing).
+double impact_energy_J(const ContactKinematics& kin) {
+  const double vn = kin.velocity_rel_m_s.dot(kin.normal);
+  return vn < 0.0 ? 0.5 * kin.m_eff_kg * vn * vn : 0.0;
 }
 
 }  // namespace
@@ -75,6 +63,8 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   dissipated_rolling_.assign(n, 0.0);
   overlap_ratio_.assign(n, 0.0);
   contact_omega2_.assign(n, 0.0);
+  external_force_N_.assign(n, Vec3::Zero());
+  external_torque_Nm_.assign(n, Vec3::Zero());
   ball_ball_weights_ = stability_weights(ball_ball_);
   ball_wall_weights_ = stability_weights(ball_wall_);
 }
@@ -125,6 +115,7 @@ void DemSystem::rebuild_neighbours() {
   for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
   std::vector<Index> partner(static_cast<std::size_t>(count[n]));
   std::vector<ContactHistory> history(partner.size());
+  std::vector<std::uint8_t> active(partner.size(), 0);
   parallel_for(n, [&](std::size_t i) {
     Index k = count[i];
     visit(i, [&](Index j) { partner[k++] = j; });
@@ -135,7 +126,10 @@ void DemSystem::rebuild_neighbours() {
       const Index old_end = start_[i + 1];
       for (Index m = count[i]; m < count[i + 1]; ++m) {
         while (old < old_end && partner_[old] < partner[m]) ++old;
-        if (old < old_end && partner_[old] == partner[m]) history[m] = pair_history_[old];
+        if (old < old_end && partner_[old] == partner[m]) {
+          history[m] = pair_history_[old];
+          active[m] = pair_active_[old];  // a contact in progress is not a new impact
+        }
       }
     }
   });
@@ -150,7 +144,8 @@ void DemSystem::rebuild_neighbours() {
   pair_torque_i_.assign(pairs, Vec3::Zero());
   pair_torque_j_.assign(pairs, Vec3::Zero());
   pair_elastic_.assign(pairs, 0.0);
-  pair_active_.assign(pairs, 0);
+  pair_active_ = std::move(active);
+  pair_impact_J_.assign(pairs, 0.0);
   pair_work_.assign(pairs, ContactWork{});
   pair_arm_.assign(pairs, {0.0, 0.0});
   position_at_build_ = balls_.position_m;
@@ -181,6 +176,7 @@ void DemSystem::pair_forces(std::size_t i) {
       const double dist2 = d.squaredNorm();
       const double rsum = ri + rj;
       if (dist2 >= rsum * rsum) {
+        pair_impact_J_[k] = 0.0;
         if (pair_active_[k]) {
           // The springs' energy is lost with the contact: book it as dissipated.
           dissipated_tangential_[i] += pair_history_[k].tangential_energy_J;
@@ -192,6 +188,7 @@ void DemSystem::pair_forces(std::size_t i) {
           pair_torque_j_[k].setZero();
           pair_elastic_[k] = 0.0;
           pair_active_[k] = 0;
+          pair_impact_J_[k] = 0.0;
         }
         continue;
       }
@@ -208,6 +205,7 @@ void DemSystem::pair_forces(std::size_t i) {
                                   balls_.omega_rad_s[i] - balls_.omega_rad_s[j],
                                   ri * rj / rsum,
                                   mi * mj / (mi + mj)};
+      pair_impact_J_[k] = pair_active_[k] ? 0.0 : impact_energy_J(kin);
       const ContactResult r = evaluate_contact(ball_ball_, kin, pair_history_[k], dt);
       pair_force_[k] = r.force_N;
       pair_torque_i_[k] = (-ai * n).cross(r.force_N) + r.rolling_torque_Nm;
@@ -245,7 +243,7 @@ void DemSystem::wall_forces(std::size_t b) {
   const double radius = balls_.radius_m[b];
   const auto [first, last] = wall_grid_.candidate_range(x);
 
-  std::array<WallCandidate, kMaxCandidates> cand;
+  std::array<WallCandidate, kMaxWallCandidates> cand;
   int nc = 0;
   for (std::size_t k = first; k != last; ++k) {
     // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch
@@ -253,80 +251,21 @@ void DemSystem::wall_forces(std::size_t b) {
     const Eigen::Vector4d& plane = wall_grid_.plane(k);
     if (std::abs(plane.x() * x.x() + plane.y() * x.y() + plane.z() * x.z() - plane.w()) >= radius)
       continue;
-    const spatial::TriangleRef* ref = &wall_grid_.ref(k);
-    const auto& mesh = walls_[ref->surface];
-    const auto& tri = mesh.triangles[ref->triangle];
-    const Vec3& a = mesh.nodes_m[tri[0]];
-    const Vec3 face_normal = plane.head<3>();
-    const spatial::ClosestPoint cp =
-        spatial::closest_point_on_triangle(x, a, mesh.nodes_m[tri[1]], mesh.nodes_m[tri[2]]);
-    const Vec3 d = x - cp.point;
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= radius * radius) continue;
-    // A ball whose centre lies behind a face it touches is on the wall's back side: skip.
-    if (cp.feature == spatial::Feature::face && d.dot(face_normal) <= 0.0) continue;
-    const double dist = std::sqrt(dist2);
-    WallCandidate c{ref->surface,
-                    ref->triangle,
-                    cp.feature,
-                    -1,
-                    -1,
-                    cp.point,
-                    dist > 0.0 ? Vec3(d / dist) : face_normal,
-                    radius - dist};
-    if (cp.feature == spatial::Feature::edge) {
-      c.node_a = std::min(tri[cp.first], tri[cp.second]);
-      c.node_b = std::max(tri[cp.first], tri[cp.second]);
-    } else if (cp.feature == spatial::Feature::vertex) {
-      c.node_a = tri[cp.first];
-    }
-    if (nc < kMaxCandidates) cand[nc++] = c;
+    const spatial::TriangleRef& ref = wall_grid_.ref(k);
+    const auto& mesh = walls_[ref.surface];
+    const auto& tri = mesh.triangles[ref.triangle];
+    WallCandidate c;
+    if (!sphere_triangle_candidate(x, radius, mesh.nodes_m[tri[0]], mesh.nodes_m[tri[1]],
+                                   mesh.nodes_m[tri[2]], plane.head<3>(), tri, ref.surface,
+                                   ref.triangle, c))
+      continue;
+    if (nc < kMaxWallCandidates) cand[nc++] = c;
   }
-
-  // Each physical contact once (features): an edge or vertex contact is the same contact as a
-  // face contact of a triangle that shares that edge or vertex; coincident edge or vertex
-  // contacts of neighbouring triangles are one contact.
-  std::array<bool, kMaxCandidates> keep{};
-  for (int i = 0; i < nc; ++i) {
-    const WallCandidate& c = cand[i];
-    keep[i] = true;
-    if (c.feature == spatial::Feature::face) continue;
-    for (int j = 0; j < nc && keep[i]; ++j) {
-      if (j == i || cand[j].surface != c.surface) continue;
-      const WallCandidate& o = cand[j];
-      const auto& tri_o = walls_[o.surface].triangles[o.triangle];
-      if (c.feature == spatial::Feature::edge) {
-        if (o.feature == spatial::Feature::face && triangle_has_node(tri_o, c.node_a) &&
-            triangle_has_node(tri_o, c.node_b))
-          keep[i] = false;
-        else if (o.feature == spatial::Feature::edge && o.node_a == c.node_a &&
-                 o.node_b == c.node_b && j < i)
-          keep[i] = false;
-      } else {  // vertex
-        if (o.feature == spatial::Feature::face && triangle_has_node(tri_o, c.node_a))
-          keep[i] = false;
-        else if (o.feature == spatial::Feature::edge &&
-                 (o.node_a == c.node_a || o.node_b == c.node_a))
-          keep[i] = false;
-        else if (o.feature == spatial::Feature::vertex && o.node_a == c.node_a && j < i)
-          keep[i] = false;
-      }
-    }
-  }
-  // A faceted smooth wall: contacts with nearly parallel normals are one contact, the deepest.
-  const double merge_cos = std::cos(settings_.wall_merge_angle_deg * kRadPerDeg);
-  for (int i = 0; i < nc; ++i) {
-    if (!keep[i]) continue;
-    for (int j = 0; j < nc; ++j) {
-      if (j == i || !keep[j]) continue;
-      if (cand[i].normal_body.dot(cand[j].normal_body) > merge_cos &&
-          (cand[j].overlap_m > cand[i].overlap_m ||
-           (cand[j].overlap_m == cand[i].overlap_m && j < i))) {
-        keep[i] = false;
-        break;
-      }
-    }
-  }
+  std::array<bool, kMaxWallCandidates> keep{};
+  select_physical_contacts(
+      cand.data(), nc, std::cos(settings_.wall_merge_angle_deg * kRadPerDeg),
+      [&](Index s, Index t) -> const geometry::Triangle& { return walls_[s].triangles[t]; },
+      keep.data());
 
   // Match the surviving contacts with last step's histories by contact point.
   // Last step's contacts are in the other buffer: read them there, write this step's here.
@@ -335,7 +274,6 @@ void DemSystem::wall_forces(std::size_t b) {
   auto& new_slots = wall_slots_[wall_buffer_][b];
   std::array<bool, kMaxWallContacts> used{};
   int new_count = 0;
-  const double match2 = std::pow(kHistoryMatchFraction * radius, 2);
   const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
   const double dt = settings_.dt_s;
   for (int i = 0; i < nc && new_count < kMaxWallContacts; ++i) {
@@ -343,25 +281,14 @@ void DemSystem::wall_forces(std::size_t b) {
     const WallCandidate& c = cand[i];
     WallSlot& slot = new_slots[new_count++];
     slot.surface = c.surface;
-    slot.point_body = c.point_body;
-    int best = -1;
-    double best_d2 = match2;
-    for (int o = 0; o < old_count; ++o) {
-      const double d2 = (old_slots[o].point_body - c.point_body).squaredNorm();
-      if (!used[o] && d2 < best_d2) {
-        best = o;
-        best_d2 = d2;
-      }
-    }
-    if (best >= 0) {
-      used[best] = true;
-      slot.history = old_slots[best].history;
-    } else {
-      slot.history = ContactHistory{};
-    }
+    slot.point_body = c.point;
+    const int best = match_history(
+        c.point, radius, old_count, [&](int o) -> const Vec3& { return old_slots[o].point_body; },
+        used.data());
+    slot.history = best >= 0 ? old_slots[best].history : ContactHistory{};
 
-    const Vec3 n = rot * c.normal_body;
-    const Vec3 p = rot * c.point_body;  // contact point on the wall, lab frame
+    const Vec3 n = rot * c.normal;
+    const Vec3 p = rot * c.point;  // contact point on the wall, lab frame
     const Vec3 branch = p - x_lab;
     const Vec3 v_wall = omega_wall.cross(p);
     const ContactKinematics kin{
@@ -371,6 +298,8 @@ void DemSystem::wall_forces(std::size_t b) {
         balls_.omega_rad_s[b] - omega_wall,
         radius,
         balls_.mass_kg[b]};
+    // A contact that inherits no history is a new impact: book its normal impact energy.
+    slot.impact_J = best >= 0 ? 0.0 : impact_energy_J(kin);
     const ContactResult r = evaluate_contact(ball_wall_, kin, slot.history, dt);
     wall_force_[b] += r.force_N;
     wall_torque_[b] += branch.cross(r.force_N) + r.rolling_torque_Nm;
@@ -423,8 +352,8 @@ void DemSystem::compute_forces(bool final_kick) {
       f -= pair_force_[k];
       t += pair_torque_j_[k];
     }
-    balls_.force_N[b] = f + wall_force_[b] + balls_.mass_kg[b] * g;
-    balls_.torque_Nm[b] = t + wall_torque_[b];
+    balls_.force_N[b] = f + wall_force_[b] + external_force_N_[b] + balls_.mass_kg[b] * g;
+    balls_.torque_Nm[b] = t + wall_torque_[b] + external_torque_Nm_[b];
     if (final_kick) {  // second half kick of velocity Verlet, fused into the same loop
       balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
       balls_.omega_rad_s[b] += half_dt / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
@@ -448,6 +377,15 @@ void DemSystem::compute_forces(bool final_kick) {
   }
   std::size_t pair_contacts = 0;
   for (std::uint8_t a : pair_active_) pair_contacts += a;
+  // The impacts of this evaluation, in pair and ball order.
+  pair_impacts_J_.clear();
+  for (double e : pair_impact_J_)
+    if (e > 0.0) pair_impacts_J_.push_back(e);
+  wall_impacts_J_.clear();
+  for (std::size_t b = 0; b < n; ++b)
+    for (int c = 0; c < wall_slot_count_[wall_buffer_][b]; ++c)
+      if (wall_slots_[wall_buffer_][b][c].impact_J > 0.0)
+        wall_impacts_J_.push_back(wall_slots_[wall_buffer_][b][c].impact_J);
   drive_torque_Nm_ = torque;
   drive_work_J_ += power * settings_.dt_s * (steps_ > 0 ? 1.0 : 0.0);
   pair_contacts_ = pair_contacts;
@@ -528,6 +466,11 @@ void DemSystem::check_state() const {
 }
 
 void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
+  begin_step(wall_angle_rad, wall_omega_rad_s);
+  end_step();
+}
+
+void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
   const double dt = settings_.dt_s;
   const double half = 0.5 * dt;
   const std::size_t n = balls_.size();
@@ -550,6 +493,9 @@ void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
   if (!finite) check_state();  // names the ball and the value before the grid sees it
   const double half_skin = 0.5 * settings_.skin_m;
   if (!(max_disp2 < half_skin * half_skin)) rebuild_neighbours();
+}
+
+void DemSystem::end_step() {
   compute_forces(/*final_kick=*/true);
   book_dissipation();
 }
@@ -713,6 +659,7 @@ void DemSystem::restore(DemState s) {
   pair_active_ = std::move(s.pair_active);
   pair_work_ = std::move(s.pair_work);
   pair_arm_ = std::move(s.pair_arm);
+  pair_impact_J_.assign(partner_.size(), 0.0);
   build_reverse_index();
   // The wall contacts go into the current buffer; the next evaluation reads them as last step's.
   for (std::size_t b = 0; b < n; ++b)

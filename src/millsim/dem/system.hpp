@@ -61,6 +61,7 @@ struct WallSlot {
   ContactHistory history;
   ContactWork work;               // of the last evaluation, booked after the final kick
   Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
+  double impact_J = 0.0;          // normal impact energy if the contact began in that evaluation
 };
 
 // Everything a DemSystem carries from one step to the next, as plain values: what a checkpoint
@@ -105,6 +106,19 @@ class DemSystem {
   void set_wall_motion(double angle_rad, double omega_rad_s);
   void initialise();  // first force evaluation at the initial state
   void step(double wall_angle_rad, double wall_omega_rad_s);
+  // The same step in two halves, for couplings that add forces on the balls from other systems:
+  // begin_step() kicks the velocities by half a step and moves the balls; the couplings then set
+  // external_force_N() and external_torque_Nm() at the new positions; end_step() evaluates the
+  // contacts, adds the external loads and completes the step. initialise() also adds them.
+  void begin_step(double wall_angle_rad, double wall_omega_rad_s);
+  void end_step();
+  std::vector<Vec3>& external_force_N() { return external_force_N_; }
+  std::vector<Vec3>& external_torque_Nm() { return external_torque_Nm_; }
+
+  // Normal impact energies ½ m* v_n² of the contacts that began in the last evaluation, ball-ball
+  // and ball-wall (collision energy spectra).
+  const std::vector<double>& pair_impacts_J() const { return pair_impacts_J_; }
+  const std::vector<double>& wall_impacts_J() const { return wall_impacts_J_; }
 
   const Balls& balls() const { return balls_; }
   Balls& mutable_balls() { return balls_; }  // for set-up and tests; call initialise() after
@@ -181,11 +195,14 @@ class DemSystem {
 
   // Running per-ball energy ledgers (summed only when asked, in a fixed order).
   std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
-  std::vector<double> overlap_ratio_;   // worst overlap / radius of the last evaluation
+  std::vector<double> overlap_ratio_;  // worst overlap / radius of the last evaluation
   // Largest weighted ω² (stability_weights) of the ball's contacts in the last evaluation: the
   // step is stable while Δt² times it stays below 4.
   std::vector<double> contact_omega2_;
   StabilityWeights ball_ball_weights_, ball_wall_weights_;
+  std::vector<double> pair_impact_J_;  // per pair: impact energy if it began this evaluation
+  std::vector<double> pair_impacts_J_, wall_impacts_J_;
+  std::vector<Vec3> external_force_N_, external_torque_Nm_;
   double drive_torque_Nm_ = 0.0;
   double drive_work_J_ = 0.0;
   std::vector<WallLoad> wall_loads_;

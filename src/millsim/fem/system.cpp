@@ -226,8 +226,30 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
       if (!driven_keys.count(face_key(f))) faces.push_back(f);
   }
   surface_.name = "structure";
+  // Which region each contact face belongs to (its element's), for the contact laws per material.
+  std::map<FaceKey, Region> face_region;
+  {
+    std::map<FaceKey, int> wanted;
+    for (const Face& f : faces) wanted[face_key(f)] = 1;
+    auto note = [&](const Face& f, Region r) {
+      const FaceKey k = face_key(f);
+      if (wanted.count(k)) face_region[k] = r;
+    };
+    for (std::size_t e = 0; e < nh; ++e)
+      for (const auto& fl : kHexFaces) {
+        const Hex8& h = mesh_.hexes[e];
+        note(Face{{h[fl[0]], h[fl[1]], h[fl[2]], h[fl[3]]}}, mesh_.hex_region[e]);
+      }
+    for (std::size_t e = 0; e < nt; ++e)
+      for (const auto& fl : kTetFaces) {
+        const Tet4& t = mesh_.tets[e];
+        note(Face{{t[fl[0]], t[fl[1]], t[fl[2]], -1}}, mesh_.tet_region[e]);
+      }
+  }
   std::vector<Index> local(nn, -1);
   for (const Face& f : faces) {
+    const auto found = face_region.find(face_key(f));
+    const Region region = found == face_region.end() ? Region::lining : found->second;
     std::array<Index, 4> l{-1, -1, -1, -1};
     for (int c = 0; c < (f.is_triangle() ? 3 : 4); ++c) {
       const Index n = f.nodes[c];
@@ -238,7 +260,11 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
       l[c] = local[n];
     }
     surface_.triangles.push_back({l[0], l[1], l[2]});
-    if (!f.is_triangle()) surface_.triangles.push_back({l[0], l[2], l[3]});
+    surface_region_.push_back(region);
+    if (!f.is_triangle()) {
+      surface_.triangles.push_back({l[0], l[2], l[3]});
+      surface_region_.push_back(region);
+    }
   }
 
   x_ = mesh_.nodes_m;
@@ -396,6 +422,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
     }
     const Vec3 v_mid = 0.5 * (v_[n] + v_new_[n]);
     w.external_J = f_ext.dot(v_mid) * dt_s;
+    w.coupling_J = surface_load_[n].dot(v_mid) * dt_s;
     w.drive_J = w.reaction.dot(v_mid) * dt_s;
     w.finite = x_new_[n].allFinite() && v_new_[n].allFinite();
   });
@@ -403,6 +430,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   // Reductions (serial, in node order: the same sums on any thread count).
   Vec3 force = Vec3::Zero();
   double torque = 0.0, drive_work = 0.0, external_work = 0.0, mass_damping = 0.0;
+  double coupling_work = 0.0;
   for (std::size_t n = 0; n < nn; ++n) {
     const NodeWork& w = work_[n];
     if (!w.finite)
@@ -411,6 +439,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
           "integration diverged; lower structure.dt_fraction or check the material and the loads",
           n, time_s_ + dt_s));
     external_work += w.external_J;
+    coupling_work += w.coupling_J;
     mass_damping += w.mass_damping_J;
   }
   for (Index n : driven_nodes_) {
@@ -425,6 +454,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   drive_torque_ = torque;
   energy_.drive_work_J += drive_work;
   energy_.external_work_J += external_work;
+  energy_.coupling_work_J += coupling_work;
   energy_.damping_J += damping * dt_s + mass_damping;
 
   x_.swap(x_new_);

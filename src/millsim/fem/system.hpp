@@ -33,6 +33,7 @@ struct FeEnergy {
   double hourglass_J = 0.0;      // work of the hourglass forces
   double damping_J = 0.0;        // dissipated by the damping stresses and the mass damping
   double external_work_J = 0.0;  // by gravity, applied loads and the coupling forces
+  double coupling_work_J = 0.0;  // the coupling forces' part of external_work_J
   double drive_work_J = 0.0;     // by the reactions at the driven nodes
 };
 
@@ -104,6 +105,8 @@ class FeSystem {
   geometry::Surface& contact_surface() { return surface_; }
   const geometry::Surface& contact_surface() const { return surface_; }
   const std::vector<Index>& surface_nodes() const { return surface_node_; }
+  // The region (lining or lifter: its material) of each contact surface triangle.
+  const std::vector<Region>& surface_regions() const { return surface_region_; }
 
   // The element and node nearest to a point of the reference configuration (mill body frame).
   struct Location {
@@ -144,12 +147,13 @@ class FeSystem {
 
   geometry::Surface surface_;
   std::vector<Index> surface_node_;
+  std::vector<Region> surface_region_;
 
   // Per-step scratch: the next positions and velocities, the coupling loads, and each node's
   // reaction and work terms (summed after the parallel node loop).
   struct NodeWork {
     Vec3 reaction = Vec3::Zero();
-    double external_J = 0.0, drive_J = 0.0, mass_damping_J = 0.0;
+    double external_J = 0.0, coupling_J = 0.0, drive_J = 0.0, mass_damping_J = 0.0;
     bool finite = true;
   };
   std::vector<Vec3> x_new_, v_new_, surface_load_;

@@ -132,6 +132,7 @@ void members(A& a, S& s) {
   a.field("history", s.history);
   a.field("work", s.work);
   a.field("point_lab", s.point_lab);
+  a.field("impact_J", s.impact_J);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, dem::WallLoad>
@@ -272,6 +273,7 @@ void members(A& a, S& e) {
   a.field("hourglass_J", e.hourglass_J);
   a.field("damping_J", e.damping_J);
   a.field("external_work_J", e.external_work_J);
+  a.field("coupling_work_J", e.coupling_work_J);
   a.field("drive_work_J", e.drive_work_J);
 }
 template <class A, class S>

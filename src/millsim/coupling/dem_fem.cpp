@@ -1,0 +1,345 @@
+#include "millsim/coupling/dem_fem.hpp"
+
+#include <fmt/format.h>
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/dem/wall_contact.hpp"
+
+namespace millsim::coupling {
+
+namespace {
+
+// Nodes may move this fraction of the largest ball radius away from where the search grid saw
+// them before it is rebuilt (a steel lining moves micrometres, a rubber lifter millimetres).
+constexpr double kGridAllowanceFraction = 0.5;
+
+double impact_energy_J(const dem::ContactKinematics& kin) {
+  const double vn = kin.velocity_rel_m_s.dot(kin.normal);
+  return vn < 0.0 ? 0.5 * kin.m_eff_kg * vn * vn : 0.0;
+}
+
+}  // namespace
+
+std::array<Vec3, 3> couple_to_nodes(const std::array<Vec3, 3>& p, const Vec3& moment_Nm) {
+  // J f = (0, M) with J = [I I I; [p0]x [p1]x [p2]x] (6 x 9); f = Jᵀ (J Jᵀ)⁻¹ (0, M). Positions
+  // relative to the centroid keep J Jᵀ well conditioned.
+  const Vec3 c = (p[0] + p[1] + p[2]) / 3.0;
+  Eigen::Matrix<double, 6, 9> J = Eigen::Matrix<double, 6, 9>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 r = p[i] - c;
+    J.block<3, 3>(0, 3 * i) = Mat3::Identity();
+    Mat3 skew;
+    skew << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
+    J.block<3, 3>(3, 3 * i) = skew;
+  }
+  Eigen::Matrix<double, 6, 1> rhs;
+  rhs << 0.0, 0.0, 0.0, moment_Nm;
+  const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+  const Eigen::Matrix<double, 9, 1> f = J.transpose() * JJt.ldlt().solve(rhs);
+  return {Vec3(f.segment<3>(0)), Vec3(f.segment<3>(3)), Vec3(f.segment<3>(6))};
+}
+
+DemFemContact::DemFemContact(std::vector<dem::PairLaw> laws, std::vector<std::uint8_t> triangle_law,
+                             const geometry::Surface& surface, std::size_t balls,
+                             double max_radius_m, DemFemSettings settings)
+    : laws_(std::move(laws)),
+      triangle_law_(std::move(triangle_law)),
+      settings_(settings),
+      triangles_(surface.triangles),
+      max_radius_m_(max_radius_m) {
+  if (!(max_radius_m > 0.0)) throw Error("DEM-FEM contact: the ball radius must be positive");
+  if (laws_.empty()) throw Error("DEM-FEM contact: no contact law");
+  if (triangle_law_.empty()) triangle_law_.assign(triangles_.size(), 0);
+  if (triangle_law_.size() != triangles_.size())
+    throw Error("DEM-FEM contact: one contact law per surface triangle expected");
+  for (std::uint8_t l : triangle_law_)
+    if (l >= laws_.size()) throw Error("DEM-FEM contact: a triangle names no contact law");
+  for (const dem::PairLaw& law : laws_) weights_.push_back(dem::stability_weights(law));
+  allowance_m_ = kGridAllowanceFraction * max_radius_m_;
+  for (int buf = 0; buf < 2; ++buf) {
+    slots_[buf].resize(balls);
+    count_[buf].assign(balls, 0);
+  }
+  elastic_.assign(balls, 0.0);
+  overlap_ratio_.assign(balls, 0.0);
+  omega2_.assign(balls, 0.0);
+  work_scratch_.assign(balls, 0.0);
+  dissipated_normal_.assign(balls, 0.0);
+  dissipated_tangential_.assign(balls, 0.0);
+  dissipated_rolling_.assign(balls, 0.0);
+  grid_mesh_.name = surface.name;
+  grid_mesh_.triangles = triangles_;
+  rebuild_grid(surface.nodes_m);
+}
+
+void DemFemContact::rebuild_grid(const std::vector<Vec3>& body_nodes) {
+  grid_mesh_.nodes_m = body_nodes;
+  // Cells of one radius that list every triangle within reach of a ball touching it from
+  // anywhere in the cell, while the nodes stay within the allowance.
+  const double reach = max_radius_m_ + allowance_m_;
+  grid_ = spatial::TriangleGrid({&grid_mesh_}, reach, max_radius_m_);
+}
+
+void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface,
+                             double frame_angle_rad, double frame_omega_rad_s, double dt_s,
+                             std::vector<Vec3>& ball_force_N, std::vector<Vec3>& ball_torque_Nm) {
+  const std::size_t n = balls.size();
+  const std::size_t nn = surface.node_count();
+  if (surface.forces_N.size() != nn) surface.forces_N.assign(nn, Vec3::Zero());
+  const Mat3 rot = dem::rotation_z(frame_angle_rad);
+  const Mat3 rot_t = rot.transpose();
+  frame_omega_rad_s_ = frame_omega_rad_s;
+
+  // The surface in its own frame, and the triangles' normals there.
+  body_nodes_.resize(nn);
+  parallel_for(nn, [&](std::size_t i) { body_nodes_[i] = rot_t * surface.nodes_m[i]; });
+  double moved2 = 0.0;
+  for (std::size_t i = 0; i < nn; ++i)
+    moved2 = std::max(moved2, (body_nodes_[i] - grid_mesh_.nodes_m[i]).squaredNorm());
+  if (!(moved2 < allowance_m_ * allowance_m_)) {
+    if (!std::isfinite(moved2))
+      throw InstabilityError(
+          "DEM-FEM contact: the structure surface has non-finite node positions");
+    rebuild_grid(body_nodes_);
+  }
+  triangle_normal_.resize(triangles_.size());
+  parallel_for(triangles_.size(), [&](std::size_t t) {
+    const auto& tri = triangles_[t];
+    const Vec3 a = body_nodes_[tri[0]];
+    const Vec3 nrm = (body_nodes_[tri[1]] - a).cross(body_nodes_[tri[2]] - a);
+    const double len = nrm.norm();
+    triangle_normal_[t] = len > 0.0 ? Vec3(nrm / len) : Vec3::Zero();
+  });
+
+  buffer_ ^= 1;
+  ball_force_N.resize(n);
+  ball_torque_Nm.resize(n);
+  const Vec3 omega_frame = frame_omega_rad_s * Vec3::UnitZ();
+  parallel_for(n, [&](std::size_t b) {
+    ball_force_N[b].setZero();
+    ball_torque_Nm[b].setZero();
+    ball_contacts(b, balls, surface, rot, omega_frame, dt_s);
+    const auto& slots = slots_[buffer_][b];
+    for (int c = 0; c < count_[buffer_][b]; ++c) {
+      const DemFemSlot& s = slots[c];
+      ball_force_N[b] += s.force_N;
+      ball_torque_Nm[b] +=
+          (s.wall.point_lab - balls.position_m[b]).cross(s.force_N) + s.rolling_torque_Nm;
+    }
+  });
+
+  reapply_loads(surface);
+  max_overlap_fraction_ = 0.0;
+  for (double r : overlap_ratio_) max_overlap_fraction_ = std::max(max_overlap_fraction_, r);
+
+  // Stops with a diagnosis, in ball order, as DemSystem does for its own contacts.
+  const double limit = settings_.stability_fraction * 2.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (count_[buffer_][b] == 0) continue;
+    if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction))
+      throw InstabilityError(fmt::format(
+          "overlap beyond the safe fraction: ball {} overlaps the FE structure surface by {:.3g} "
+          "of its radius (limit contact.max_overlap_fraction = {}): the impact was too fast for "
+          "the contact stiffness and time step; reduce contact.dt_fraction",
+          b, overlap_ratio_[b], settings_.max_overlap_fraction));
+    if (!(dt_s * dt_s * omega2_[b] <= limit * limit)) {
+      const double omega = std::sqrt(omega2_[b]);
+      throw InstabilityError(fmt::format(
+          "time step beyond the stability limit: a contact of ball {} with the FE structure is so "
+          "stiff (effective omega = {:.4g} rad/s) that velocity Verlet needs dt < {:.4g} s; the "
+          "run "
+          "stops above {} of that and dt is {:.4g} s: raise contact.reference_speed_m_s or reduce "
+          "contact.dt_fraction",
+          b, omega, 2.0 / omega, settings_.stability_fraction, dt_s));
+    }
+  }
+}
+
+void DemFemContact::reapply_loads(geometry::Surface& surface) {
+  // Reactions to the nodes and the reductions: serial, in ball order (thread-count independent).
+  const std::size_t n = count_[buffer_].size();
+  if (surface.forces_N.size() != surface.node_count())
+    surface.forces_N.assign(surface.node_count(), Vec3::Zero());
+  double torque = 0.0;
+  Vec3 force = Vec3::Zero();
+  std::size_t contacts = 0;
+  impacts_J_.clear();
+  for (std::size_t b = 0; b < n; ++b) {
+    const int count = count_[buffer_][b];
+    if (count == 0) continue;
+    contacts += static_cast<std::size_t>(count);
+    for (int c = 0; c < count; ++c) {
+      const DemFemSlot& s = slots_[buffer_][b][c];
+      torque += s.wall.point_lab.cross(s.force_N)[2] + s.rolling_torque_Nm[2];
+      if (s.wall.impact_J > 0.0) impacts_J_.push_back(s.wall.impact_J);
+      force -= s.force_N;
+      std::array<Vec3, 3> couple{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      if (s.rolling_torque_Nm.squaredNorm() > 0.0)
+        couple = couple_to_nodes(
+            {surface.nodes_m[s.nodes[0]], surface.nodes_m[s.nodes[1]], surface.nodes_m[s.nodes[2]]},
+            -s.rolling_torque_Nm);
+      for (int k = 0; k < 3; ++k)
+        surface.forces_N[s.nodes[k]] += -s.weights[k] * s.force_N + couple[k];
+    }
+  }
+  contacts_ = contacts;
+  drive_torque_Nm_ = torque;
+  force_on_surface_N_ = force;
+}
+
+void DemFemContact::ball_contacts(std::size_t b, const dem::Balls& balls,
+                                  const geometry::Surface& surface, const Mat3& rot,
+                                  const Vec3& omega_frame, double dt_s) {
+  elastic_[b] = 0.0;
+  overlap_ratio_[b] = 0.0;
+  omega2_[b] = 0.0;
+  count_[buffer_][b] = 0;
+  const auto& old_slots = slots_[buffer_ ^ 1][b];
+  const int old_count = count_[buffer_ ^ 1][b];
+  auto& new_slots = slots_[buffer_][b];
+
+  const Vec3& x_lab = balls.position_m[b];
+  const Vec3 x = rot.transpose() * x_lab;
+  const double radius = balls.radius_m[b];
+  const auto [first, last] = grid_.candidate_range(x);
+  std::array<dem::WallCandidate, dem::kMaxWallCandidates> cand;
+  int nc = 0;
+  for (std::size_t k = first; k != last && nc < dem::kMaxWallCandidates; ++k) {
+    const Index t = grid_.ref(k).triangle;
+    const auto& tri = triangles_[t];
+    dem::WallCandidate c;
+    if (dem::sphere_triangle_candidate(x, radius, body_nodes_[tri[0]], body_nodes_[tri[1]],
+                                       body_nodes_[tri[2]], triangle_normal_[t], tri, 0, t, c))
+      cand[nc++] = c;
+  }
+  std::array<bool, dem::kMaxWallCandidates> keep{};
+  if (nc > 0)
+    dem::select_physical_contacts(
+        cand.data(), nc, std::cos(settings_.merge_angle_deg * kRadPerDeg),
+        [&](Index, Index t) -> const geometry::Triangle& { return triangles_[t]; }, keep.data());
+
+  std::array<bool, kMaxContacts> used{};
+  int new_count = 0;
+  for (int i = 0; i < nc && new_count < kMaxContacts; ++i) {
+    if (!keep[i]) continue;
+    const dem::WallCandidate& c = cand[i];
+    DemFemSlot& slot = new_slots[new_count++];
+    const auto& tri = triangles_[c.triangle];
+    slot.nodes = {tri[0], tri[1], tri[2]};
+    slot.weights =
+        dem::barycentric(c.point, body_nodes_[tri[0]], body_nodes_[tri[1]], body_nodes_[tri[2]]);
+    slot.wall.surface = 0;
+    slot.wall.point_body = c.point;
+    const int best = dem::match_history(
+        c.point, radius, old_count,
+        [&](int o) -> const Vec3& { return old_slots[o].wall.point_body; }, used.data());
+    slot.wall.history = best >= 0 ? old_slots[best].wall.history : dem::ContactHistory{};
+
+    const Vec3 nrm = rot * c.normal;
+    const Vec3 p = rot * c.point;
+    const Vec3 branch = p - x_lab;
+    Vec3 v_wall = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) v_wall += slot.weights[k] * surface.velocities_m_s[tri[k]];
+    const dem::ContactKinematics kin{
+        nrm,
+        c.overlap_m,
+        balls.velocity_m_s[b] + balls.omega_rad_s[b].cross(branch) - v_wall,
+        balls.omega_rad_s[b] - omega_frame,
+        radius,
+        balls.mass_kg[b]};
+    slot.wall.impact_J = best >= 0 ? 0.0 : impact_energy_J(kin);
+    const std::uint8_t law = triangle_law_[c.triangle];
+    const dem::ContactResult r = dem::evaluate_contact(laws_[law], kin, slot.wall.history, dt_s);
+    slot.force_N = r.force_N;
+    slot.rolling_torque_Nm = r.rolling_torque_Nm;
+    slot.wall_velocity_m_s = v_wall;
+    slot.wall.work = r.work;
+    slot.wall.point_lab = p;
+    elastic_[b] += r.elastic_energy_J;
+    overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
+    const dem::StabilityWeights& w = weights_[law];
+    omega2_[b] = std::max(omega2_[b], std::max(w.normal * r.normal_stiffness_N_m,
+                                               w.tangential * r.tangential_stiffness_N_m) /
+                                          kin.m_eff_kg);
+  }
+  count_[buffer_][b] = static_cast<std::uint8_t>(new_count);
+  // Contacts that ended take their spring energy with them: book it as dissipated.
+  for (int o = 0; o < old_count; ++o) {
+    if (used[o]) continue;
+    dissipated_tangential_[b] += old_slots[o].wall.history.tangential_energy_J;
+    dissipated_rolling_[b] += old_slots[o].wall.history.rolling_energy_J;
+  }
+}
+
+void DemFemContact::book_step(const dem::Balls& balls, double dt_s) {
+  const Vec3 omega_frame = frame_omega_rad_s_ * Vec3::UnitZ();
+  std::vector<double>& work = work_scratch_;
+  parallel_for(balls.size(), [&](std::size_t b) {
+    work[b] = 0.0;
+    const Vec3& v = balls.velocity_m_s[b];
+    const Vec3& w = balls.omega_rad_s[b];
+    for (int c = 0; c < count_[buffer_][b]; ++c) {
+      const DemFemSlot& s = slots_[buffer_][b][c];
+      const Vec3 v_rel = v + w.cross(s.wall.point_lab - balls.position_m[b]) - s.wall_velocity_m_s;
+      const dem::ContactDissipation d =
+          dem::contact_dissipation(s.wall.work, v_rel, w - omega_frame, dt_s);
+      dissipated_normal_[b] += d.normal_J;
+      dissipated_tangential_[b] += d.tangential_J;
+      dissipated_rolling_[b] += d.rolling_J;
+      work[b] += (s.force_N.dot(s.wall_velocity_m_s) + s.rolling_torque_Nm.dot(omega_frame)) * dt_s;
+    }
+  });
+  for (double x : work) work_on_balls_J_ += x;
+}
+
+DemFemEnergy DemFemContact::energy() const {
+  DemFemEnergy e;
+  for (std::size_t b = 0; b < elastic_.size(); ++b) {
+    e.elastic_J += elastic_[b];
+    e.dissipated_normal_J += dissipated_normal_[b];
+    e.dissipated_tangential_J += dissipated_tangential_[b];
+    e.dissipated_rolling_J += dissipated_rolling_[b];
+  }
+  e.work_on_balls_J = work_on_balls_J_;
+  return e;
+}
+
+DemFemState DemFemContact::state() const {
+  DemFemState s;
+  const std::size_t n = count_[buffer_].size();
+  s.slots.reserve(n * kMaxContacts);
+  for (std::size_t b = 0; b < n; ++b)
+    for (const DemFemSlot& slot : slots_[buffer_][b]) s.slots.push_back(slot);
+  s.count = count_[buffer_];
+  s.elastic = elastic_;
+  s.dissipated_normal = dissipated_normal_;
+  s.dissipated_tangential = dissipated_tangential_;
+  s.dissipated_rolling = dissipated_rolling_;
+  s.work_on_balls_J = work_on_balls_J_;
+  return s;
+}
+
+void DemFemContact::restore(DemFemState s) {
+  const std::size_t n = count_[buffer_].size();
+  if (s.count.size() != n || s.slots.size() != n * kMaxContacts ||
+      s.dissipated_normal.size() != n || s.dissipated_tangential.size() != n ||
+      s.dissipated_rolling.size() != n || s.elastic.size() != n)
+    throw Error(
+        "the checkpoint does not belong to this scenario: its DEM-FEM contacts are for another "
+        "charge");
+  for (std::size_t b = 0; b < n; ++b)
+    for (int c = 0; c < kMaxContacts; ++c) slots_[buffer_][b][c] = s.slots[b * kMaxContacts + c];
+  count_[buffer_] = std::move(s.count);
+  elastic_ = std::move(s.elastic);
+  dissipated_normal_ = std::move(s.dissipated_normal);
+  dissipated_tangential_ = std::move(s.dissipated_tangential);
+  dissipated_rolling_ = std::move(s.dissipated_rolling);
+  work_on_balls_J_ = s.work_on_balls_J;
+}
+
+}  // namespace millsim::coupling

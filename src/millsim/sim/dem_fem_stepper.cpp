@@ -1,0 +1,57 @@
+#include "millsim/sim/dem_fem_stepper.hpp"
+
+#include "millsim/core/error.hpp"
+
+namespace millsim::sim {
+
+DemFemStepper::DemFemStepper(dem::DemSystem& dem, fem::FeSystem& fe,
+                             coupling::DemFemContact& contact, DriveProfile drive, int substeps)
+    : dem_(dem), fe_(fe), contact_(contact), drive_(drive), substeps_(substeps) {
+  if (substeps_ < 1) throw Error("DEM-FEM stepping: at least one structure step per DEM step");
+}
+
+void DemFemStepper::evaluate_coupling(double t_s) {
+  geometry::Surface& surface = fe_.contact_surface();
+  surface.clear_forces();
+  contact_.evaluate(dem_.balls(), surface, drive_.angle_at(t_s), drive_.omega_at(t_s), dem_.dt_s(),
+                    dem_.external_force_N(), dem_.external_torque_Nm());
+  held_N_ = surface.forces_N;
+}
+
+void DemFemStepper::initialise(double t0_s) {
+  dem_.set_wall_motion(drive_.angle_at(t0_s), drive_.omega_at(t0_s));
+  evaluate_coupling(t0_s);
+  dem_.initialise();
+}
+
+void DemFemStepper::restore_loads() {
+  // The contact state holds each contact's force and weights: rebuild the nodal loads from them
+  // with the same arithmetic as evaluate() (forces only; the restored surface is where the
+  // checkpointed step left it).
+  geometry::Surface& surface = fe_.contact_surface();
+  surface.clear_forces();
+  contact_.reapply_loads(surface);
+  held_N_ = surface.forces_N;
+}
+
+void DemFemStepper::step(double t_s, const std::function<void(double)>& on_substep) {
+  const double dt = dem_.dt_s();
+  const double dt_fe = dt / substeps_;
+  geometry::Surface& surface = fe_.contact_surface();
+  double torque = 0.0;
+  for (int k = 0; k < substeps_; ++k) {
+    const double ta = t_s + k * dt_fe, tb = t_s + (k + 1) * dt_fe;
+    surface.forces_N = held_N_;
+    fe_.step(dt_fe, drive_.angle_at(tb), drive_.omega_at(ta));
+    torque += fe_.drive_torque_Nm();
+    if (on_substep) on_substep(ta);
+  }
+  structure_torque_Nm_ = torque / substeps_;
+  const double t_end = t_s + dt;
+  dem_.begin_step(drive_.angle_at(t_end), drive_.omega_at(t_end));
+  evaluate_coupling(t_end);
+  dem_.end_step();
+  contact_.book_step(dem_.balls(), dt);
+}
+
+}  // namespace millsim::sim
