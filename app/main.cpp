@@ -63,6 +63,12 @@ void print_info(const millsim::sim::Simulation& sim) {
         millsim::fem::model_name(st.lining.model), millsim::fem::model_name(st.lifters.model));
     fmt::print("structure step      {:.3g} s ({} per run step; critical element {})\n", i.fe_dt_s,
                i.fe_substeps, sim.structure().critical_element());
+    if (i.coupled)
+      fmt::print("coupling            balls on the FE structure (DEM-FEM), {}: {}\n",
+                 i.lockstep ? "lock-step" : "multi-rate",
+                 i.lockstep ? "the balls take the structure's step"
+                            : fmt::format("{} structure sub-steps per DEM step, contact loads held",
+                                          i.fe_substeps));
     fmt::print("probes              ");
     for (const auto& p : sim.probes()) fmt::print("{} ", p.name);
     fmt::print("\n");

@@ -9,7 +9,13 @@ Reads (DESIGN.md section 6):
   torque_by_angle.csv   angle_deg,torque_Nm,samples  the mean torque in each angle bin
   energy.csv            time_s, then any columns     every column is plotted against time_s
   probes.csv (if any)   time_s, <probe>_von_mises_Pa, <probe>_acc_{x,y,z}_m_s2, ...   -> probes.png
-Writes torque_time.png, torque_angle.png and energy.png into RUN_DIR.
+  spectra.csv (if any)  frequency_Hz, <probe>_acc_{x,y,z}_m_s2 ...   amplitude spectra of the
+                        probes' acceleration (mill frame, single-sided peak, Hann) -> spectra.png
+  collisions.csv (if any)  energy_low_J,energy_high_J,energy_mid_J, then per kind
+                        <kind>_count,<kind>_energy_J,<kind>_fraction; first row the underflow bin
+                        [0, min), last row the overflow bin [max, 1e300)   -> collisions.png
+Writes torque_time.png, torque_angle.png and energy.png into RUN_DIR, and probes.png,
+spectra.png and collisions.png where their CSV file is there.
 
 Exits with status 1 and a one-line message naming the missing or unreadable files; with
 --allow-missing it plots what it can and names what it skipped.
@@ -136,6 +142,101 @@ def plot_probes(run_dir):
     return save(fig, run_dir, "probes.png")
 
 
+def plot_spectra(run_dir):
+    """spectra.csv: amplitude spectrum of each probe's acceleration, one subplot per probe."""
+    path = os.path.join(run_dir, "spectra.csv")
+    spectra = read_table(path, ("frequency_Hz",))
+    suffix = "_acc_x_m_s2"
+    names = [c[: -len(suffix)] for c in spectra if c.endswith(suffix)]
+    if not names:
+        raise RunFileError(f"{path}: no <probe>_acc_x_m_s2 columns")
+    for n in names:
+        for axis in "yz":
+            if f"{n}_acc_{axis}_m_s2" not in spectra:
+                raise RunFileError(f"{path}: no column '{n}_acc_{axis}_m_s2'")
+    keep = spectra["frequency_Hz"] > 0.0  # the 0 Hz bin is the mean, not a vibration
+    f_khz = 1e-3 * spectra["frequency_Hz"][keep]
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.2 + 2.3 * len(names)),
+                             sharex=True, sharey=True, squeeze=False)
+    for ax, n in zip(axes[:, 0], names):
+        for axis in "xyz":
+            amp = spectra[f"{n}_acc_{axis}_m_s2"][keep]
+            # Zero amplitudes have no place on a log axis: leave gaps there.
+            ax.plot(f_khz, np.where(amp > 0.0, amp, np.nan), lw=0.7, label=axis)
+        ax.set_yscale("log")
+        ax.set_ylabel("amplitude (m/s²)")
+        ax.set_title(n, fontsize="medium")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="upper right", fontsize="small", ncol=3)
+    axes[-1, 0].set_xlabel("frequency (kHz)")
+    if len(f_khz):
+        axes[-1, 0].set_xlim(0.0, float(f_khz[-1]))
+    fig.suptitle("Shock waves: acceleration spectra at the structure probes\n"
+                 "(mill frame, single-sided peak amplitude, Hann window)", fontsize="medium")
+    return save(fig, run_dir, "spectra.png")
+
+
+def plot_collisions(run_dir):
+    """collisions.csv: collisions per impact-energy bin and the fraction above each energy."""
+    path = os.path.join(run_dir, "collisions.csv")
+    table = read_table(path, ("energy_low_J", "energy_high_J", "energy_mid_J"))
+    kinds = [c[: -len("_count")] for c in table if c.endswith("_count")]
+    if not kinds:
+        raise RunFileError(f"{path}: no <kind>_count columns")
+    low, high, mid = table["energy_low_J"], table["energy_high_J"], table["energy_mid_J"]
+    if len(low) < 3:
+        raise RunFileError(f"{path}: {len(low)} rows; wanted underflow, bins and overflow")
+    inner = slice(1, -1)  # the first row is [0, min), the last [max, 1e300)
+    edges = np.append(low[inner], high[inner][-1])
+    if not (np.all(np.diff(edges) > 0.0) and np.allclose(high[inner][:-1], low[inner][1:])
+            and edges[0] > 0.0):
+        raise RunFileError(f"{path}: energy bins are not contiguous, increasing and positive")
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 8), sharex=True)
+    notes = []
+    for i, kind in enumerate(kinds):
+        count = table[kind + "_count"]
+        total = float(np.sum(count))
+        under, over = int(count[0]), int(count[-1])
+        extra = []
+        if under:
+            extra.append(f"{under} below {edges[0]:.3g} J")
+        if over:
+            extra.append(f"{over} above {edges[-1]:.3g} J")
+        label = f"{kind.replace('_', '–')}: {int(total)} collisions"
+        if extra:
+            label += " (" + ", ".join(extra) + ", not drawn)"
+        color = f"C{i}"
+        shown = np.where(count[inner] > 0, count[inner], np.nan)  # log axis: gaps at zero
+        top.stairs(shown, edges, baseline=None, color=color, lw=1.2, label=label)
+        top.plot(mid[inner], shown, "o", ms=2.5, color=color)
+        if total > 0:
+            # Fraction of all collisions of this kind (underflow and overflow included)
+            # whose energy is at or above E, at every bin edge E from min to max.
+            above = np.concatenate(([total - count[0]], total - count[0] - np.cumsum(count[inner])))
+            bottom.plot(edges, above / total, ".-", lw=1.2, ms=3, color=color,
+                        label=kind.replace("_", "–"))
+        else:
+            notes.append(f"{kind}: no collisions")
+    top.set_xscale("log")
+    top.set_yscale("log")
+    top.set_ylabel("collisions per bin")
+    top.legend(loc="best", fontsize="small")
+    bottom.set_xscale("log")
+    bottom.set_ylim(0.0, 1.02)
+    bottom.set_xlim(edges[0], edges[-1])
+    bottom.set_ylabel("fraction of collisions\nwith impact energy ≥ E")
+    bottom.set_xlabel("normal impact energy E (J)")
+    if bottom.get_legend_handles_labels()[0]:
+        bottom.legend(loc="best", fontsize="small")
+    if notes:
+        bottom.text(0.01, 0.03, "; ".join(notes), transform=bottom.transAxes, fontsize="small")
+    for ax in (top, bottom):
+        ax.grid(True, which="both", alpha=0.3)
+    top.set_title("Impact energy spectra (normal impact energy ½ m* v_n² at contact onset,"
+                  " averaging window)", fontsize="medium")
+    return save(fig, run_dir, "collisions.png")
+
+
 def save(fig, run_dir, name):
     path = os.path.join(run_dir, name)
     fig.tight_layout()
@@ -166,6 +267,10 @@ def main(argv):
     plots = [plot_torque_time, plot_torque_angle, plot_energy]
     if os.path.isfile(os.path.join(args.run_dir, "probes.csv")):
         plots.append(plot_probes)
+    if os.path.isfile(os.path.join(args.run_dir, "spectra.csv")):
+        plots.append(plot_spectra)
+    if os.path.isfile(os.path.join(args.run_dir, "collisions.csv")):
+        plots.append(plot_collisions)
     for plot in plots:
         try:
             print(f"wrote {plot(args.run_dir)}")

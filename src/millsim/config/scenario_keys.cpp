@@ -182,9 +182,15 @@ Schema build() {
   // [structure]: the lining and lifters as explicit finite elements (docs/theory.md, sec. 11).
   s.add(text("structure.model", "\"rigid\"", {"rigid", "fe"},
              "`rigid`: the mill surfaces are rigid triangles (DEM walls); `fe`: the lining and "
-             "lifters are a deformable finite-element structure driven at its outer surface. "
-             "Ball contact with the FE structure comes with the DEM–FEM coupling: for now `fe` "
-             "needs `charge.enabled = false`."));
+             "lifters are a deformable finite-element structure driven at its outer surface; "
+             "the balls touch it through the DEM–FEM coupling (docs/theory.md, sec. 12), the end "
+             "walls stay rigid. Not with `mill.liner_stl` (give a mesh in "
+             "`structure.mesh_file` instead)."));
+  s.add(text("structure.coupling_stepping", "\"multirate\"", {"multirate", "lockstep"},
+             "How the balls and the structure share the clock: `multirate`: the DEM step holds "
+             "ceil(dt_DEM / dt_FE) structure sub-steps, the contact loads held over them; "
+             "`lockstep`: both at the smaller step, the loads exchanged every step (the "
+             "reference for the multi-rate error, docs/theory.md sec. 12)."));
   s.add(text("structure.mesh_file", "\"\"", {},
              "Gmsh MSH 4.1 mesh of the structure (hexahedra and/or tetrahedra), path relative to "
              "the scenario file, with volume groups `lining` and `lifters` (or `lifter_<k>`) and "
@@ -199,6 +205,11 @@ Schema build() {
   s.add(real("structure.element_size_m", "0.010", "m", 1e-4, 10.0,
              "Generated mesh: largest element edge (the resolution). Through the lining thickness "
              "and over the lifter height at least one element, across a lifter at least two."));
+  s.add(integer("structure.lifter_elements_min", "2", 1, 100,
+                "Generated mesh: elements across each lifter's base, at least (more where "
+                "structure.element_size_m asks for them). 1 is enough for the bending of a "
+                "lifter with the physical hourglass control (docs/theory.md sec. 11) and keeps "
+                "the stable step that of the lifter's full width."));
   s.add(text("structure.element", "\"hex8_reduced\"", {"hex8_reduced", "hex8_full"},
              "Hexahedron formulation: one-point integration with hourglass control, or full 2 × "
              "2 × 2 Gauss integration (locks in bending on coarse meshes; for comparison). "
@@ -228,6 +239,11 @@ Schema build() {
              "Mass-proportional damping α of the motion relative to the drive's rigid rotation "
              "(settles a structure to its static state without braking the mill). 0 for "
              "dynamics."));
+  s.add(real("structure.spectrum_window_s", "0", "s", 0.0, 1e6,
+             "Length of the probe acceleration record whose amplitude spectrum goes to "
+             "spectra.csv: the last this many seconds of the run after "
+             "analysis.settling_time_s. 0: all of it after the settling time.",
+             false));
   s.add(real("structure.probe_interval_s", "1e-5", "s", 0.0, 1.0,
              "Interval between rows of probes.csv (stress, strain and acceleration at the probes; "
              "100 kHz resolves the lining's wave transit). 0: every structure step.",

@@ -26,22 +26,18 @@ double impact_energy_J(const dem::ContactKinematics& kin) {
 }  // namespace
 
 std::array<Vec3, 3> couple_to_nodes(const std::array<Vec3, 3>& p, const Vec3& moment_Nm) {
-  // J f = (0, M) with J = [I I I; [p0]x [p1]x [p2]x] (6 x 9); f = Jᵀ (J Jᵀ)⁻¹ (0, M). Positions
-  // relative to the centroid keep J Jᵀ well conditioned.
+  // Stationarity of ½ Σ |f_i|² under Σ f_i = 0 and Σ r_i × f_i = M (r_i from the centroid) gives
+  // f_i = ω × r_i, a rigid-rotation field, with J ω = M for J = Σ (|r_i|² I − r_i r_iᵀ), the
+  // points' second-moment tensor (positive definite for a triangle that is not degenerate).
   const Vec3 c = (p[0] + p[1] + p[2]) / 3.0;
-  Eigen::Matrix<double, 6, 9> J = Eigen::Matrix<double, 6, 9>::Zero();
+  std::array<Vec3, 3> r;
+  Mat3 J = Mat3::Zero();
   for (int i = 0; i < 3; ++i) {
-    const Vec3 r = p[i] - c;
-    J.block<3, 3>(0, 3 * i) = Mat3::Identity();
-    Mat3 skew;
-    skew << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
-    J.block<3, 3>(3, 3 * i) = skew;
+    r[i] = p[i] - c;
+    J += r[i].squaredNorm() * Mat3::Identity() - r[i] * r[i].transpose();
   }
-  Eigen::Matrix<double, 6, 1> rhs;
-  rhs << 0.0, 0.0, 0.0, moment_Nm;
-  const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
-  const Eigen::Matrix<double, 9, 1> f = J.transpose() * JJt.ldlt().solve(rhs);
-  return {Vec3(f.segment<3>(0)), Vec3(f.segment<3>(3)), Vec3(f.segment<3>(6))};
+  const Vec3 omega = J.ldlt().solve(moment_Nm);
+  return {omega.cross(r[0]), omega.cross(r[1]), omega.cross(r[2])};
 }
 
 DemFemContact::DemFemContact(std::vector<dem::PairLaw> laws, std::vector<std::uint8_t> triangle_law,
@@ -212,6 +208,8 @@ void DemFemContact::ball_contacts(std::size_t b, const dem::Balls& balls,
   for (std::size_t k = first; k != last && nc < dem::kMaxWallCandidates; ++k) {
     const Index t = grid_.ref(k).triangle;
     const auto& tri = triangles_[t];
+    // Cheap rejection first: a ball farther than its radius from the triangle's plane.
+    if (std::abs(triangle_normal_[t].dot(x - body_nodes_[tri[0]])) >= radius) continue;
     dem::WallCandidate c;
     if (dem::sphere_triangle_candidate(x, radius, body_nodes_[tri[0]], body_nodes_[tri[1]],
                                        body_nodes_[tri[2]], triangle_normal_[t], tri, 0, t, c))

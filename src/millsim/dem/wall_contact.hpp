@@ -20,15 +20,15 @@ inline constexpr int kMaxWallCandidates = 32;
 // frame) lies within this fraction of the radius.
 inline constexpr double kHistoryMatchFraction = 0.5;
 
+// Plain data without initialisers: arrays of candidates are scratch on every ball's stack.
 struct WallCandidate {
-  Index surface = -1;
-  Index triangle = -1;
-  spatial::Feature feature = spatial::Feature::face;
-  Index node_a = -1, node_b = -1;  // node ids of the feature (edge: both; vertex: node_a)
-  Vec3 point = Vec3::Zero();       // closest point on the triangle
-  Vec3 normal = Vec3::Zero();      // unit, from the wall towards the ball centre
-  double overlap_m = 0.0;
-  std::array<double, 3> weights{};  // barycentric coordinates of the point on the triangle
+  Index surface;
+  Index triangle;
+  spatial::Feature feature;
+  Index node_a, node_b;  // node ids of the feature (edge: both; vertex: node_a)
+  Vec3 point;            // closest point on the triangle
+  Vec3 normal;           // unit, from the wall towards the ball centre
+  double overlap_m;
 };
 
 // The contact of a sphere (centre x, radius r) with triangle (a, b, c) whose unit normal n points

@@ -35,6 +35,9 @@ Mesh build_lining_mesh(const geometry::DrumSpec& drum, const LiningMeshSpec& spe
   if (!std::isfinite(spec.thickness_m) || spec.thickness_m <= 0.0 || spec.thickness_m > R)
     throw InputError("thickness_m", fmt::format("{}", spec.thickness_m),
                      fmt::format("a lining thickness in (0, {}] m (the drum radius)", R));
+  if (spec.min_lifter_segments < 1)
+    throw InputError("min_lifter_segments", fmt::format("{}", spec.min_lifter_segments),
+                     "at least 1 element across a lifter");
   if (!std::isfinite(h) || h <= 0.0)
     throw InputError("element_size_m", fmt::format("{}", h), "a finite element size > 0");
   const geometry::LifterSpec& lf = drum.lifters;
@@ -47,7 +50,8 @@ Mesh build_lining_mesh(const geometry::DrumSpec& drum, const LiningMeshSpec& spe
   const double half_base = lf.count > 0 ? std::asin(std::min(1.0, 0.5 * lf.width_m / R)) : 0.0;
   // Arc lengths at the outer radius, the longest.
   const double r_out = R + spec.thickness_m;
-  const int base_segments = lf.count > 0 ? segments(2.0 * half_base * r_out, h, 2) : 0;
+  const int base_segments =
+      lf.count > 0 ? segments(2.0 * half_base * r_out, h, spec.min_lifter_segments) : 0;
   const int gap_segments = lf.count > 0 ? segments((pitch - 2.0 * half_base) * r_out, h)
                                         : segments(2.0 * kPi * r_out, h, kMinSegmentsRound);
   const int layers = std::max(spec.min_layers, segments(spec.thickness_m, h));

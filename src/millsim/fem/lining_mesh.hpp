@@ -12,6 +12,7 @@ struct LiningMeshSpec {
   double thickness_m = 0.01;     // lining from R (where balls touch) out to R + thickness
   double element_size_m = 0.01;  // target edge length; every edge is at most this long
   int min_layers = 1;            // elements through the lining thickness, at least
+  int min_lifter_segments = 2;   // elements across a lifter's base, at least
 };
 
 // The lining occupies inner_diameter_m / 2 <= r <= inner_diameter_m / 2 + thickness_m over the

@@ -264,6 +264,44 @@ void members(A& a, S& r) {
   a.field("next_probe_s", r.next_probe_s);
   a.field("fe_kinetic0_J", r.fe_kinetic0_J);
   a.field("peaks_reset", r.peaks_reset);
+  a.field("total_supplied_start_J", r.total_supplied_start_J);
+  a.field("total_residual_start_J", r.total_residual_start_J);
+  a.field("structure_torque_integral_Nms", r.structure_torque_integral_Nms);
+  a.field("contact_torque_integral_Nms", r.contact_torque_integral_Nms);
+  a.field("coupled_torque_window_s", r.coupled_torque_window_s);
+  a.field("probe_deflection_max_m", r.probe_deflection_max_m);
+}
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, coupling::DemFemSlot>
+void members(A& a, S& s) {
+  a.field("wall", s.wall);
+  a.field("nodes", s.nodes);
+  a.field("weights", s.weights);
+  a.field("force_N", s.force_N);
+  a.field("rolling_torque_Nm", s.rolling_torque_Nm);
+  a.field("wall_velocity_m_s", s.wall_velocity_m_s);
+}
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, coupling::DemFemState>
+void members(A& a, S& s) {
+  a.field("slots", s.slots);
+  a.field("count", s.count);
+  a.field("elastic", s.elastic);
+  a.field("dissipated_normal", s.dissipated_normal);
+  a.field("dissipated_tangential", s.dissipated_tangential);
+  a.field("dissipated_rolling", s.dissipated_rolling);
+  a.field("work_on_balls_J", s.work_on_balls_J);
+}
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, analysis::ImpactHistogram::State>
+void members(A& a, S& s) {
+  a.field("counts", s.counts);
+  a.field("energy_sums_J", s.energy_sums_J);
+  a.field("below", s.below);
+  a.field("above", s.above);
+  a.field("rejected", s.rejected);
+  a.field("below_energy_sums_J", s.below_energy_sums_J);
+  a.field("above_energy_sums_J", s.above_energy_sums_J);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, fem::FeEnergy>
@@ -304,6 +342,9 @@ void members(A& a, S& c) {
   a.field("dem", c.dem);
   a.field("has_structure", c.has_structure);
   if (c.has_structure) a.field("structure", c.structure);
+  a.field("has_contact", c.has_contact);
+  if (c.has_contact) a.field("contact", c.contact);
+  a.field("impacts", c.impacts);
   a.field("torque_meter", c.torque);
   a.field("shape_occupancy", c.shape_occupancy);
   a.field("shape_snapshots", c.shape_snapshots);

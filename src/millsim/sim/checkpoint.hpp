@@ -14,8 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "millsim/analysis/impact_histogram.hpp"
 #include "millsim/analysis/torque_meter.hpp"
 #include "millsim/config/config.hpp"
+#include "millsim/coupling/dem_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/io/vtk.hpp"
@@ -23,7 +25,8 @@
 namespace millsim::sim {
 
 // 2: the FE structure, the probes file and their schedules.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
+// 3: the DEM-FEM contacts, the collision energy histogram, impact energies of wall contacts.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 
@@ -50,6 +53,12 @@ struct RunState {
   double next_probe_s = 0.0;
   double fe_kinetic0_J = 0.0;  // the structure's kinetic energy at the start (energy balance)
   bool peaks_reset = false;    // the lifter stress peaks restarted at the averaging window
+  // The coupled mill: total energy ledgers at the drive start, and the torque integrals of the
+  // averaging window (structure drive and contact forces on the structure).
+  double total_supplied_start_J = 0.0, total_residual_start_J = 0.0;
+  double structure_torque_integral_Nms = 0.0, contact_torque_integral_Nms = 0.0;
+  double coupled_torque_window_s = 0.0;
+  std::vector<double> probe_deflection_max_m;  // per probe, in the averaging window
 };
 
 struct Checkpoint {
@@ -61,6 +70,9 @@ struct Checkpoint {
   dem::DemState dem;  // empty without balls
   bool has_structure = false;
   fem::FeState structure;
+  bool has_contact = false;
+  coupling::DemFemState contact;
+  analysis::ImpactHistogram::State impacts;
   analysis::TorqueMeterState torque;
   std::vector<double> shape_occupancy;
   int shape_snapshots = 0;

@@ -39,6 +39,11 @@ class DemFemStepper {
   int substeps() const { return substeps_; }
   // The structure's drive torque averaged over the last macro step's sub-steps (N m).
   double structure_drive_torque_Nm() const { return structure_torque_Nm_; }
+  // Wall-clock seconds spent in each part since construction (the benchmark's time split).
+  struct Timing {
+    double dem_s = 0.0, fem_s = 0.0, coupling_s = 0.0;
+  };
+  const Timing& timing() const { return timing_; }
 
  private:
   void evaluate_coupling(double t_s);
@@ -50,6 +55,7 @@ class DemFemStepper {
   int substeps_ = 1;
   std::vector<Vec3> held_N_;  // coupling loads on the surface nodes, held over the sub-steps
   double structure_torque_Nm_ = 0.0;
+  Timing timing_;
 };
 
 }  // namespace millsim::sim

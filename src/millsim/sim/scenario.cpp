@@ -67,6 +67,7 @@ StructureSpec structure(const config::Config& c) {
   st.mesh_unit_m = c.real("structure.mesh_unit_m");
   st.generated.thickness_m = c.real("structure.lining_thickness_m");
   st.generated.element_size_m = c.real("structure.element_size_m");
+  st.generated.min_lifter_segments = static_cast<int>(c.integer("structure.lifter_elements_min"));
   fem::FeSettings& fs = st.settings;
   fs.hex = c.string("structure.element") == "hex8_full" ? fem::HexFormulation::full
                                                         : fem::HexFormulation::reduced;
@@ -83,6 +84,8 @@ StructureSpec structure(const config::Config& c) {
   st.lining = fe_material(c, "structure.lining");
   st.lifters = fe_material(c, "structure.lifters");
   st.probe_interval_s = c.real("structure.probe_interval_s");
+  st.spectrum_window_s = c.real("structure.spectrum_window_s");
+  st.lockstep = c.string("structure.coupling_stepping") == "lockstep";
   const std::vector<double> p = c.reals("structure.probe_points_m");
   if (p.size() % 3 != 0)
     throw InputError("structure.probe_points_m", c.text_of("structure.probe_points_m"),
@@ -147,11 +150,10 @@ Scenario build_scenario(const config::Config& c) {
   s.liner_stl_unit_m = c.real("mill.liner_stl_unit_m");
   s.structure = structure(c);
   s.charge_enabled = c.boolean("charge.enabled");
-  if (s.structure.fe && s.charge_enabled)
-    throw InputError(
-        "structure.model", "\"fe\"",
-        "\"rigid\" while the mill holds balls: ball contact with the FE lining comes "
-        "with the DEM–FEM coupling; set charge.enabled = false for a structure-only run");
+  if (s.structure.fe && !s.liner_stl.empty())
+    throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
+                     "empty with structure.model = \"fe\": the FE structure is the liner; give "
+                     "its mesh in structure.mesh_file");
   if (!s.structure.fe && !s.charge_enabled)
     throw InputError("charge.enabled", "false",
                      "true for a rigid mill (structure.model = \"rigid\"): a run without balls "

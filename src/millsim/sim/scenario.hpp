@@ -61,6 +61,8 @@ struct StructureSpec {
   fem::FeSettings settings;
   fem::Material lining, lifters;
   double probe_interval_s = 1e-5;
+  double spectrum_window_s = 0.0;    // 0: the whole record after the settling time
+  bool lockstep = false;             // structure.coupling_stepping = "lockstep"
   std::vector<Vec3> probe_points_m;  // user probes p0, p1, ... (mill frame at t = 0)
 };
 

@@ -8,6 +8,8 @@
 #include <limits>
 
 #include "millsim/analysis/charge_shape.hpp"
+#include "millsim/analysis/impact_histogram.hpp"
+#include "millsim/analysis/spectrum.hpp"
 #include "millsim/analysis/torque_meter.hpp"
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
@@ -16,10 +18,13 @@
 #include "millsim/geometry/stl.hpp"
 #include "millsim/io/csv.hpp"
 #include "millsim/io/files.hpp"
+#include "millsim/io/impact_csv.hpp"
 #include "millsim/io/json_file.hpp"
+#include "millsim/io/spectra_csv.hpp"
 #include "millsim/io/torque_csv.hpp"
 #include "millsim/io/vtk.hpp"
 #include "millsim/sim/charge.hpp"
+#include "millsim/sim/dem_fem_stepper.hpp"
 #include "millsim/sim/limits.hpp"
 #include "millsim/sim/summary_keys.hpp"
 
@@ -48,7 +53,7 @@ std::string duration_text(double seconds) {
 std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
   std::vector<geometry::TriangleMesh> walls;
   geometry::DrumSpec spec = s.drum;
-  if (!s.liner_stl.empty()) spec.lifters.count = 0;
+  if (!s.liner_stl.empty() || s.structure.fe) spec.lifters.count = 0;
   geometry::MillMeshes m;
   try {
     m = geometry::build_drum(spec);
@@ -57,7 +62,9 @@ std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
     std::string key = e.key() == "max_facet_angle_deg" ? "facet_angle_deg" : e.key();
     throw InputError("mill." + key, e.value(), e.expected());
   }
-  if (!s.liner_stl.empty()) {
+  if (s.structure.fe) {
+    // The FE structure is the shell and lifters (coupling/dem_fem); only the end walls are rigid.
+  } else if (!s.liner_stl.empty()) {
     geometry::TriangleMesh liner = geometry::read_stl(s.liner_stl, s.liner_stl_unit_m);
     liner.name = "liner";
     walls.push_back(std::move(liner));
@@ -85,6 +92,38 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   info_.speed_rpm = s.drive.speed_rpm;
   if (s.charge_enabled) build_dem();
   if (s.structure.fe) build_structure();
+  if (dem_ && fe_) build_coupling();
+}
+
+namespace {
+
+// The small-strain moduli of an FE material as the contact laws see them.
+dem::Material contact_material(const fem::Material& m, const char* name) {
+  dem::Material c;
+  c.name = name;
+  const double mu = m.shear_modulus(), lambda = m.lame_lambda();
+  c.poisson_ratio = lambda / (2.0 * (lambda + mu));
+  c.youngs_modulus_Pa = 2.0 * mu * (1.0 + c.poisson_ratio);
+  c.density_kg_m3 = m.density_kg_m3;
+  return c;
+}
+
+}  // namespace
+
+void Simulation::build_coupling() {
+  const Scenario& s = scenario_;
+  std::vector<std::uint8_t> triangle_law;
+  for (fem::Region r : fe_->surface_regions())
+    triangle_law.push_back(r == fem::Region::lining ? 0 : 1);
+  double max_radius = 0.0;
+  for (double r : dem_->balls().radius_m) max_radius = std::max(max_radius, r);
+  coupling::DemFemSettings cs;
+  cs.merge_angle_deg = s.wall_merge_angle_deg;
+  cs.max_overlap_fraction = s.max_overlap_fraction;
+  contact_ = std::make_unique<coupling::DemFemContact>(fe_laws_, std::move(triangle_law),
+                                                       fe_->contact_surface(), dem_->balls().size(),
+                                                       max_radius, cs);
+  info_.coupled = true;
 }
 
 void Simulation::build_dem() {
@@ -114,8 +153,20 @@ void Simulation::build_dem() {
   const dem::PairLaw bw =
       dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material, s.liner_material,
                          s.ball_liner, k_linear, s.tangential_damping);
-  const double tc = std::min(dem::contact_time_s(bb, 0.5 * r_min, 0.5 * m_min, v_ref),
-                             dem::contact_time_s(bw, r_min, m_min, v_ref));
+  double tc = std::min(dem::contact_time_s(bb, 0.5 * r_min, 0.5 * m_min, v_ref),
+                       dem::contact_time_s(bw, r_min, m_min, v_ref));
+  if (s.structure.fe) {
+    // Balls on the FE lining and lifters: the liner pair's restitution and friction with the
+    // structure's own moduli.
+    fe_laws_.clear();
+    for (const auto& [m, name] :
+         {std::pair{&s.structure.lining, "lining"}, std::pair{&s.structure.lifters, "lifters"}}) {
+      fe_laws_.push_back(dem::make_pair_law(s.normal_law, s.rolling_law, s.ball_material,
+                                            contact_material(*m, name), s.ball_liner, k_linear,
+                                            s.tangential_damping));
+      tc = std::min(tc, dem::contact_time_s(fe_laws_.back(), r_min, m_min, v_ref));
+    }
+  }
   const double dt = s.dt_s.value_or(s.dt_fraction * tc);
   check_time_step(s, tc, dt);  // stability for t_c, sampling interval, run.max_steps
 
@@ -223,7 +274,24 @@ void Simulation::build_structure() {
   info_.fe_elements = fe.element_count();
   info_.fe_nodes = fe.node_count();
   info_.fe_mass_kg = fe.total_mass_kg();
-  if (dem_) {
+  if (dem_ && s.structure.lockstep && dt_fe < info_.dt_s) {
+    // Lock-step: the balls take the structure's step, one each.
+    info_.dt_s = dt_fe;
+    info_.steps = static_cast<long long>(std::ceil(s.end_time_s / dt_fe - 1e-9));
+    dem_->set_dt(dt_fe);
+    fe_substeps_ = 1;
+    info_.fe_dt_s = dt_fe;
+    info_.lockstep = true;
+    info_.estimated_wall_time_s = static_cast<double>(info_.steps) *
+                                  static_cast<double>(info_.balls) * kEstimatedSecondsPerBallStep /
+                                  std::max(1, s.threads > 0 ? s.threads : thread_count());
+    if (info_.steps > s.max_steps)
+      throw InputError("run.max_steps", fmt::format("{}", s.max_steps),
+                       fmt::format("at least {} steps: run.end_time_s = {} s at the structure's "
+                                   "step of {:.3g} s in lock-step; use structure.coupling_stepping "
+                                   "= \"multirate\" or raise run.max_steps",
+                                   info_.steps, s.end_time_s, dt_fe));
+  } else if (dem_) {
     // The structure sub-steps within each DEM step (multi-rate, DESIGN.md sec. 4).
     fe_substeps_ = std::max(1, static_cast<int>(std::ceil(info_.dt_s / dt_fe - 1e-9)));
     info_.fe_dt_s = info_.dt_s / fe_substeps_;
@@ -255,8 +323,11 @@ void Simulation::resume_from(Checkpoint checkpoint) {
 nlohmann::json Simulation::run(const RunOptions& options) {
   namespace fs = std::filesystem;
   const Scenario& s = scenario_;
-  dem::DemSystem* dem = dem_.get();  // null without balls
-  fem::FeSystem* fe = fe_.get();     // null for a rigid mill
+  dem::DemSystem* dem = dem_.get();                   // null without balls
+  fem::FeSystem* fe = fe_.get();                      // null for a rigid mill
+  coupling::DemFemContact* contact = contact_.get();  // balls on the FE structure
+  std::optional<DemFemStepper> stepper;
+  if (contact) stepper.emplace(*dem, *fe, *contact, drive_, fe_substeps_);
   const fs::path out = options.out_dir;
   std::error_code ec;
   fs::create_directories(out / "vtk", ec);
@@ -289,6 +360,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   shape_settings.mill_radius_m = s.mill_radius_m();
   shape_settings.rotation_sign = drive_.omega_rad_s >= 0 ? 1 : -1;
   analysis::ChargeShape shape(shape_settings);
+  // Collision energy spectra: ball-ball, and balls on the liner (FE structure and rigid walls).
+  analysis::ImpactHistogram impacts({"ball_ball", "ball_liner"});
 
   // Everything the loop carries that is not in a system: saved in checkpoints.
   const bool resuming = resume_.has_value();
@@ -309,6 +382,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     rs = std::move(c.run);
     if (dem) dem->restore(std::move(c.dem));
     if (fe) fe->restore(std::move(c.structure));
+    if (contact != nullptr) {
+      if (!c.has_contact)
+        throw Error("the checkpoint has no DEM-FEM contact state for this coupled scenario");
+      contact->restore(std::move(c.contact));
+      stepper->restore_loads();
+    }
+    impacts.restore(std::move(c.impacts));
     meter.restore(std::move(c.torque));
     shape.restore(std::move(c.shape_occupancy), c.shape_snapshots);
     ++rs.restarts;
@@ -329,9 +409,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     for (const char* c : {"fe_kinetic_J", "fe_strain_J", "fe_hourglass_J", "fe_damping_J",
                           "fe_external_work_J", "fe_drive_work_J", "fe_balance_residual_J"})
       energy_columns.emplace_back(c);
+  if (contact)
+    for (const char* c : {"coupling_exchange_J", "total_balance_residual_J"})
+      energy_columns.emplace_back(c);
   std::vector<std::string> probe_columns = {"time_s"};
   for (const Probe& p : probes_)
-    for (const char* q : {"von_mises_Pa", "strain_eq", "acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2"})
+    for (const char* q :
+         {"von_mises_Pa", "strain_eq", "acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2", "deflection_m"})
       probe_columns.push_back(p.name + "_" + q);
   auto open_csv = [&](const char* name, const std::vector<std::string>& columns,
                       const FileMark& mark) {
@@ -362,7 +446,39 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                              (b.dissipated_rolling_J - a.dissipated_rolling_J);
     return supplied - accounted;
   };
-  auto dem_energy = [&] { return dem ? dem->energy() : dem::EnergyBudget{}; };
+  // The charge's budget: the DEM's, with the contacts on the FE structure counted as wall
+  // contacts (their springs, dissipation, and the work the moving structure does on the balls).
+  auto dem_energy = [&] {
+    dem::EnergyBudget e = dem ? dem->energy() : dem::EnergyBudget{};
+    if (contact) {
+      const coupling::DemFemEnergy c = contact->energy();
+      e.elastic_J += c.elastic_J;
+      e.dissipated_normal_J += c.dissipated_normal_J;
+      e.dissipated_tangential_J += c.dissipated_tangential_J;
+      e.dissipated_rolling_J += c.dissipated_rolling_J;
+      e.drive_work_J += c.work_on_balls_J;
+    }
+    return e;
+  };
+  auto fe_residual = [&] {
+    const fem::FeEnergy f = fe->energy();
+    return f.drive_work_J + f.external_work_J - f.kinetic_J - f.strain_J - f.hourglass_J -
+           f.damping_J + rs.fe_kinetic0_J;
+  };
+  // The coupled mill as one system: the work of the drives (rigid walls and the structure's
+  // driven surface) and of gravity on the structure, less everything stored and dissipated. The
+  // two sides' views of the contact work cancel up to the multi-rate exchange error.
+  auto exchange_J = [&] {
+    return contact ? contact->energy().work_on_balls_J + fe->energy().coupling_work_J : 0.0;
+  };
+  auto total_supplied_J = [&] {
+    double w = dem ? dem->energy().drive_work_J : 0.0;
+    if (fe) {
+      const fem::FeEnergy f = fe->energy();
+      w += f.drive_work_J + f.external_work_J - f.coupling_work_J;
+    }
+    return w;
+  };
   auto write_energy = [&](double t) {
     const dem::EnergyBudget e = dem_energy();
     std::vector<double> row = {t,
@@ -378,11 +494,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       const fem::FeEnergy f = fe->energy();
       // Work done on the structure (drive, gravity, loads, couplings) less what it holds and
       // dissipated: zero up to the time integration error.
-      const double residual_J = f.drive_work_J + f.external_work_J - f.kinetic_J - f.strain_J -
-                                f.hourglass_J - f.damping_J + rs.fe_kinetic0_J;
       row.insert(row.end(), {f.kinetic_J, f.strain_J, f.hourglass_J, f.damping_J, f.external_work_J,
-                             f.drive_work_J, residual_J});
+                             f.drive_work_J, fe_residual()});
     }
+    if (contact)
+      row.insert(row.end(), {exchange_J(), residual(rs.e0, e) + fe_residual() - exchange_J()});
     energy_csv->write_row(row);
   };
   // One probes.csv row: von Mises stress and equivalent strain of the probe's element, and its
@@ -391,13 +507,22 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   auto write_probes = [&](double t, double angle) {
     const Mat3 to_mill = dem::rotation_z(-angle);
     std::vector<double> row = {t};
-    for (const Probe& p : probes_) {
+    for (std::size_t k = 0; k < probes_.size(); ++k) {
+      const Probe& p = probes_[k];
+      // Deflection: the node's displacement from the reference turned rigidly to the angle.
+      const double deflection =
+          (to_mill * fe->positions_m()[p.node] - fe->mesh().nodes_m[p.node]).norm();
+      if (t > s.torque.settling_time_s) {
+        if (rs.probe_deflection_max_m.size() != probes_.size())
+          rs.probe_deflection_max_m.assign(probes_.size(), 0.0);
+        rs.probe_deflection_max_m[k] = std::max(rs.probe_deflection_max_m[k], deflection);
+      }
       const Mat3 E = fe->green_strain(p.element);
       const Mat3 dev = E - E.trace() / 3.0 * Mat3::Identity();
       const Vec3 a = to_mill * fe->accelerations_m_s2()[p.node];
-      row.insert(row.end(),
-                 {fe->von_mises_Pa(p.element),
-                  std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum()), a.x(), a.y(), a.z()});
+      row.insert(row.end(), {fe->von_mises_Pa(p.element),
+                             std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum()), a.x(), a.y(),
+                             a.z(), deflection});
     }
     probes_csv->write_row(row);
   };
@@ -500,6 +625,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (dem) c.dem = dem->state();
     c.has_structure = fe != nullptr;
     if (fe) c.structure = fe->state();
+    c.has_contact = contact != nullptr;
+    if (contact) c.contact = contact->state();
+    c.impacts = impacts.state();
     c.torque = meter.state();
     c.shape_occupancy = shape.occupancy();
     c.shape_snapshots = shape.snapshots();
@@ -508,18 +636,22 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
 
   if (!resuming) {
-    if (dem) {
-      dem->set_wall_motion(0.0, 0.0);
-      dem->initialise();
-    }
     if (fe) {
       fe->initialise(0.0, 0.0);
       rs.fe_kinetic0_J = fe->energy().kinetic_J;
       rs.next_probe_s = 0.0;
     }
+    if (stepper) {
+      stepper->initialise(0.0);
+    } else if (dem) {
+      dem->set_wall_motion(0.0, 0.0);
+      dem->initialise();
+    }
     meter.start(0.0, 0.0);
     rs.e0 = dem_energy();
     rs.e_drive_start = rs.e0;
+    rs.total_supplied_start_J = 0.0;
+    rs.total_residual_start_J = 0.0;
     rs.drive_started = s.drive.start_time_s <= 0.0;
     rs.next_shape_s = s.torque.settling_time_s;
     if (s.output.vtk_interval_s > 0) {
@@ -546,22 +678,36 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     ++rs.step;
     t = static_cast<double>(rs.step) * dt;
     const double angle = drive_.angle_at(t);
-    if (dem) dem->step(angle, drive_.omega_at(t));
+    auto on_substep = [&](double ta) {
+      if (probes_csv && ta >= rs.next_probe_s - 1e-12) {
+        // The step's reaction, accelerations and stresses belong to its start time ta.
+        write_probes(ta, drive_.angle_at(ta));
+        rs.next_probe_s += s.structure.probe_interval_s > 0 ? s.structure.probe_interval_s : dt_fe;
+      }
+    };
+    if (stepper)
+      stepper->step(t - dt, on_substep);
+    else if (dem)
+      dem->step(angle, drive_.omega_at(t));
     double torque = dem ? dem->drive_torque_Nm() : 0.0;
-    if (fe) {
+    if (stepper) {
+      torque += stepper->structure_drive_torque_Nm();
+      if (t > s.torque.settling_time_s) {
+        rs.structure_torque_integral_Nms += stepper->structure_drive_torque_Nm() * dt;
+        rs.contact_torque_integral_Nms += contact->drive_torque_Nm() * dt;
+        rs.coupled_torque_window_s += dt;
+      }
+    } else if (fe) {
       // Sub-steps of the structure to the same time (without coupling they are independent).
       const double t0 = t - dt;
       for (int k = 0; k < fe_substeps_; ++k) {
         const double ta = t0 + k * dt_fe, tb = t0 + (k + 1) * dt_fe;
         fe->step(dt_fe, drive_.angle_at(tb), drive_.omega_at(ta));
-        if (probes_csv && ta >= rs.next_probe_s - 1e-12) {
-          // The step's reaction, accelerations and stresses belong to its start time ta.
-          write_probes(ta, drive_.angle_at(ta));
-          rs.next_probe_s +=
-              s.structure.probe_interval_s > 0 ? s.structure.probe_interval_s : dt_fe;
-        }
+        on_substep(ta);
       }
       torque += fe->drive_torque_Nm();
+    }
+    if (fe) {
       if (!rs.peaks_reset && t >= s.torque.settling_time_s) {
         fe->reset_peaks();  // lifter peaks over the averaging window, not the start-up
         rs.peaks_reset = true;
@@ -575,9 +721,20 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       torque_csv->write_row(
           {smp.time_s, std::fmod(smp.angle_rad * kDegPerRad, 360.0), smp.torque_Nm});
     }
+    if (dem && t > s.torque.settling_time_s) {
+      for (double e : dem->pair_impacts_J()) impacts.add(0, e);
+      for (double e : dem->wall_impacts_J()) impacts.add(1, e);
+      if (contact)
+        for (double e : contact->impacts_J()) impacts.add(1, e);
+    }
     if (!rs.drive_started && t >= s.drive.start_time_s) {
       rs.drive_started = true;
       rs.e_drive_start = dem_energy();
+      if (contact) {
+        rs.total_supplied_start_J = total_supplied_J();
+        rs.total_residual_start_J =
+            residual(rs.e0, rs.e_drive_start) + fe_residual() - exchange_J();
+      }
     }
     if (dem && t >= rs.next_shape_s) {
       const dem::Balls& b = dem->balls();
@@ -643,9 +800,53 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   const dem::EnergyBudget e_end = dem_energy();
   const dem::EnergyBudget& e_drive_start = rs.e_drive_start;
   const double drive_work = e_end.drive_work_J - e_drive_start.drive_work_J;
-  const double balance_error = rs.drive_started && drive_work > 0.0
-                                   ? std::abs(residual(e_drive_start, e_end)) / drive_work
-                                   : std::numeric_limits<double>::quiet_NaN();
+  double balance_error = rs.drive_started && drive_work > 0.0
+                             ? std::abs(residual(e_drive_start, e_end)) / drive_work
+                             : std::numeric_limits<double>::quiet_NaN();
+  double charge_balance_error = balance_error;
+  if (contact) {
+    // The coupled mill: balls, contacts and structure together, against the drives' work.
+    const double supplied = total_supplied_J() - rs.total_supplied_start_J;
+    const double res =
+        residual(rs.e0, e_end) + fe_residual() - exchange_J() - rs.total_residual_start_J;
+    balance_error = rs.drive_started && supplied > 0.0 ? std::abs(res) / supplied
+                                                       : std::numeric_limits<double>::quiet_NaN();
+  }
+  io::write_impact_csv(out / "collisions.csv", impacts);
+  // Amplitude spectra of the probes' accelerations after the settling time (shock waves).
+  bool spectra_written = false;
+  if (probes_csv) {
+    const io::CsvTable table = io::read_csv(out / "probes.csv");
+    std::vector<double> time;
+    std::size_t first_row = 0;
+    const double from = s.structure.spectrum_window_s > 0.0
+                            ? std::max(s.torque.settling_time_s, t - s.structure.spectrum_window_s)
+                            : s.torque.settling_time_s;
+    for (; first_row < table.rows.size() && table.rows[first_row][0] < from; ++first_row) {
+    }
+    const std::size_t samples = table.rows.size() - first_row;
+    if (samples >= 16) {
+      const double dt_probe =
+          (table.rows.back()[0] - table.rows[first_row][0]) / static_cast<double>(samples - 1);
+      std::vector<std::string> names;
+      std::vector<std::vector<double>> amplitudes;
+      std::vector<double> frequency;
+      for (std::size_t col = 1; col < table.columns.size(); ++col) {
+        const std::string& name = table.columns[col];
+        if (name.find("_acc_") == std::string::npos) continue;
+        std::vector<double> signal(samples);
+        for (std::size_t r = 0; r < samples; ++r) signal[r] = table.rows[first_row + r][col];
+        analysis::Spectrum sp = analysis::amplitude_spectrum(signal, dt_probe);
+        frequency = sp.frequency_Hz;
+        names.push_back(name);
+        amplitudes.push_back(std::move(sp.amplitude));
+      }
+      if (!names.empty()) {
+        io::write_spectra_csv(out / "spectra.csv", frequency, names, amplitudes);
+        spectra_written = true;
+      }
+    }
+  }
   const int threads = thread_count();
 
   nlohmann::json j;
@@ -670,6 +871,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   j["shoulder_angle_deg"] = cs.shoulder_deg;
   j["charge_shape_valid"] = cs.valid;
   j["energy_balance_error"] = balance_error;
+  if (contact) j["charge_energy_balance_error"] = charge_balance_error;
   j["energy_J"] = {
       {"drive_work", drive_work},
       {"kinetic_change", e_end.kinetic_J - e_drive_start.kinetic_J},
@@ -691,6 +893,23 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["fe_nodes"] = info_.fe_nodes;
     j["fe_dt_s"] = info_.fe_dt_s;
     j["fe_substeps"] = fe_substeps_;
+    j["coupling_stepping"] = info_.lockstep ? "lockstep" : "multirate";
+    j["spectra_written"] = spectra_written;
+    if (contact) {
+      // The torque the structure's driven surface takes against the torque of the contact forces
+      // the charge puts on it, averaged over the window: equal when the structure holds no
+      // changing angular momentum (DESIGN.md sec. 5).
+      const double w = rs.coupled_torque_window_s;
+      j["torque_structure_drive_mean_Nm"] =
+          w > 0.0 ? rs.structure_torque_integral_Nms / w : std::numeric_limits<double>::quiet_NaN();
+      j["torque_structure_contact_mean_Nm"] =
+          w > 0.0 ? rs.contact_torque_integral_Nms / w : std::numeric_limits<double>::quiet_NaN();
+      j["structure_contacts"] = contact->contacts();
+      // Where this part of the run spent its time (the probes and outputs are in neither).
+      j["time_split_s"] = {{"dem", stepper->timing().dem_s},
+                           {"fem", stepper->timing().fem_s},
+                           {"coupling", stepper->timing().coupling_s}};
+    }
     j["fe_mass_kg"] = info_.fe_mass_kg;
     // Peak von Mises stress of the lifters (and per lifter) since the averaging window opened
     // (analysis.settling_time_s), or since the start if the run ended before it.
@@ -723,11 +942,17 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["element_steps_per_s"] = static_cast<double>(step - first_step) * fe_substeps_ *
                                static_cast<double>(info_.fe_elements) / std::max(elapsed_s(), 1e-9);
     j["probes"] = nlohmann::json::array();
-    for (const Probe& p : probes_)
-      j["probes"].push_back({{"name", p.name},
-                             {"point_m", {p.point_m.x(), p.point_m.y(), p.point_m.z()}},
-                             {"element", p.element},
-                             {"node", p.node}});
+    for (std::size_t k = 0; k < probes_.size(); ++k) {
+      const Probe& p = probes_[k];
+      j["probes"].push_back(
+          {{"name", p.name},
+           {"point_m", {p.point_m.x(), p.point_m.y(), p.point_m.z()}},
+           {"element", p.element},
+           {"node", p.node},
+           // Largest deflection (displacement from the rigidly turned reference) in the window.
+           {"deflection_max_m",
+            k < rs.probe_deflection_max_m.size() ? rs.probe_deflection_max_m[k] : 0.0}});
+    }
   }
   io::write_json_atomic(out / "summary.json", j);
   return j;

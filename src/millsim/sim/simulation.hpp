@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "millsim/coupling/dem_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/sim/checkpoint.hpp"
@@ -36,6 +37,8 @@ struct BuildInfo {
   double fe_mass_kg = 0.0;
   double fe_dt_s = 0.0;  // the structure's step
   int fe_substeps = 0;   // structure steps per run step
+  bool coupled = false;  // balls on the FE structure (DEM–FEM coupling)
+  bool lockstep = false;
 };
 
 // A structure probe: the element (stress, strain) and node (acceleration) nearest its point.
@@ -64,6 +67,7 @@ class Simulation {
   dem::DemSystem& mutable_dem() { return *dem_; }  // for tests that step the system themselves
   bool has_structure() const { return fe_ != nullptr; }
   const fem::FeSystem& structure() const { return *fe_; }
+  bool coupled() const { return contact_ != nullptr; }
   const std::vector<Probe>& probes() const { return probes_; }
   const DriveProfile& drive() const { return drive_; }
 
@@ -82,9 +86,12 @@ class Simulation {
   DriveProfile drive_;
   void build_dem();
   void build_structure();
+  void build_coupling();
 
   std::unique_ptr<dem::DemSystem> dem_;
   std::unique_ptr<fem::FeSystem> fe_;
+  std::unique_ptr<coupling::DemFemContact> contact_;  // balls on the FE structure
+  std::vector<dem::PairLaw> fe_laws_;                 // ball-lining, ball-lifter (when coupled)
   int fe_substeps_ = 0;
   std::vector<Probe> probes_;
   std::optional<Checkpoint> resume_;
