@@ -70,14 +70,18 @@ fi
   --set output.vtk_interval_s=0 --end-time 0.002 > /dev/null 2> "$tmp/err" ||
   fail "Gmsh mesh run: $(cat "$tmp/err")"
 
-# Refusals: FE structure with balls, a missing mesh file, a probe list that is not triples.
+# Refusals: an STL liner with the FE structure, a missing mesh file, a probe list that is not triples.
 expect_input_error() {  # key, then arguments
   local key="$1"; shift
   "$bin" info "$case" "$@" > "$tmp/out" 2>&1; local rc=$?
   [[ $rc -eq 2 ]] || fail "exit code $rc for $*: $(cat "$tmp/out")"
   grep -q "$key" "$tmp/out" || fail "message for $* does not name $key: $(cat "$tmp/out")"
 }
-expect_input_error structure.model --set charge.enabled=true
+# With balls the structure is coupled to them (DEM-FEM), and an STL liner cannot be the FE one.
+"$bin" info "$case" --set charge.enabled=true > "$tmp/out" 2>&1 || fail "coupled info: $(cat "$tmp/out")"
+grep -q "^coupling .*multi-rate" "$tmp/out" || fail "info does not show the coupling: $(cat "$tmp/out")"
+expect_input_error mill.liner_stl --set charge.enabled=true \
+  --set "mill.liner_stl=\"$src/tests/fuzz/corpus/stl/ascii_tet.stl\""
 expect_input_error structure.mesh_file --set structure.mesh_file=nowhere.msh
 expect_input_error structure.probe_points_m --set 'structure.probe_points_m=[0.1, 0.2]'
 expect_input_error structure.lifters.c10_Pa --set structure.lifters.model=mooney_rivlin \

@@ -124,6 +124,10 @@ void Simulation::build_coupling() {
                                                        fe_->contact_surface(), dem_->balls().size(),
                                                        max_radius, cs);
   info_.coupled = true;
+  const int threads = s.threads > 0 ? s.threads : thread_count();
+  info_.estimated_wall_time_s += static_cast<double>(info_.steps) *
+                                 static_cast<double>(info_.balls) *
+                                 kEstimatedSecondsPerCoupledBallStep / std::max(1, threads);
 }
 
 void Simulation::build_dem() {

@@ -102,5 +102,7 @@ inline constexpr double kEstimatedSecondsPerBallStep =
     3.2e-7;  // dry SALA mill, docs/performance.md
 // Measured cost of one element-step of the one-point hexahedron (SALA lining, docs/performance.md).
 inline constexpr double kEstimatedSecondsPerElementStep = 4.5e-7;
+// Measured cost of the DEM-FEM contact per ball-step (dry-elastic.toml, docs/performance.md sec. 4).
+inline constexpr double kEstimatedSecondsPerCoupledBallStep = 4.5e-7;
 
 }  // namespace millsim::sim

@@ -115,6 +115,56 @@ TEST_P(Restart, ResumedRunEqualsUninterruptedRunBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(Threads, Restart, ::testing::Values(1, 2));
 
+// The same with the balls on an FE lining (DEM-FEM coupling, multi-rate): the structure, the
+// contact histories on it, the held loads and the collision histogram continue exactly.
+class CoupledRestart : public ::testing::TestWithParam<int> {};
+
+std::vector<std::string> coupled_mill(double end_time_s) {
+  std::vector<std::string> sets = small_mill(end_time_s);
+  sets.insert(sets.end(), {"mill.length_m=0.1", "charge.filling_fraction=0.05",
+                           "structure.model=\"fe\"", "structure.element_size_m=0.05",
+                           "structure.lining_thickness_m=0.02", "structure.lifter_elements_min=1",
+                           "structure.probe_interval_s=1e-4"});
+  return sets;
+}
+
+TEST_P(CoupledRestart, ResumedRunEqualsUninterruptedRunBitForBit) {
+  const double t_end = 0.12, t_stop = 0.053;
+  millsim::set_thread_count(1);
+  Simulation whole(millsim::sim::build_scenario(config(coupled_mill(t_end))));
+  ASSERT_TRUE(whole.coupled());
+  const fs::path dir_whole = fresh_folder("coupled_whole");
+  const nlohmann::json s_whole = run(whole, dir_whole);
+  const fs::path dir = fresh_folder("coupled_parts");
+  {
+    Simulation first(millsim::sim::build_scenario(config(coupled_mill(t_stop))));
+    run(first, dir);
+  }
+  Checkpoint c = millsim::sim::read_latest_checkpoint(dir);
+  ASSERT_TRUE(c.has_contact);
+  millsim::set_thread_count(GetParam());
+  Simulation second(millsim::sim::build_scenario(
+      millsim::sim::resume_config(c, {"run.end_time_s=" + std::to_string(t_end)})));
+  second.resume_from(std::move(c));
+  const nlohmann::json s_parts = run(second, dir);
+  millsim::set_thread_count(1);
+  nlohmann::json a = physics(s_parts), b = physics(s_whole);
+  for (const char* k : {"element_steps_per_s", "time_split_s"}) {
+    a.erase(k);
+    b.erase(k);
+  }
+  EXPECT_EQ(a, b);
+  expect_same_balls(second.dem().balls(), whole.dem().balls());
+  EXPECT_EQ(second.structure().positions_m(), whole.structure().positions_m());
+  for (const char* f : {"torque.csv", "energy.csv", "probes.csv", "collisions.csv", "spectra.csv"})
+    EXPECT_EQ(millsim::io::read_file(dir_whole / f), millsim::io::read_file(dir / f)) << f;
+  EXPECT_GT(s_whole["structure_contacts"].get<int>(), 0) << "no ball touched the structure";
+  fs::remove_all(dir_whole);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, CoupledRestart, ::testing::Values(1, 2));
+
 TEST(Checkpoint, StateSurvivesTheFileExactly) {
   Simulation sim(millsim::sim::build_scenario(config(small_mill(0.04))));
   const fs::path dir = fresh_folder("file");
