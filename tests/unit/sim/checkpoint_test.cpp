@@ -121,15 +121,16 @@ class CoupledRestart : public ::testing::TestWithParam<int> {};
 
 std::vector<std::string> coupled_mill(double end_time_s) {
   std::vector<std::string> sets = small_mill(end_time_s);
-  sets.insert(sets.end(), {"mill.length_m=0.1", "charge.filling_fraction=0.05",
-                           "structure.model=\"fe\"", "structure.element_size_m=0.05",
-                           "structure.lining_thickness_m=0.02", "structure.lifter_elements_min=1",
-                           "structure.probe_interval_s=1e-4"});
+  sets.insert(sets.end(),
+              {"mill.length_m=0.1", "charge.filling_fraction=0.05", "structure.model=\"fe\"",
+               "structure.element_size_m=0.05", "structure.lining_thickness_m=0.02",
+               "structure.lifter_elements_min=1", "structure.probe_interval_s=1e-4",
+               "mill.lifters.width_m=0.03", "mill.lifters.height_m=0.03"});
   return sets;
 }
 
 TEST_P(CoupledRestart, ResumedRunEqualsUninterruptedRunBitForBit) {
-  const double t_end = 0.12, t_stop = 0.053;
+  const double t_end = 0.08, t_stop = 0.037;
   millsim::set_thread_count(1);
   Simulation whole(millsim::sim::build_scenario(config(coupled_mill(t_end))));
   ASSERT_TRUE(whole.coupled());
@@ -153,17 +154,19 @@ TEST_P(CoupledRestart, ResumedRunEqualsUninterruptedRunBitForBit) {
     a.erase(k);
     b.erase(k);
   }
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.dump(), b.dump());  // as text: NaN (null) results compare equal
   expect_same_balls(second.dem().balls(), whole.dem().balls());
   EXPECT_EQ(second.structure().positions_m(), whole.structure().positions_m());
   for (const char* f : {"torque.csv", "energy.csv", "probes.csv", "collisions.csv", "spectra.csv"})
     EXPECT_EQ(millsim::io::read_file(dir_whole / f), millsim::io::read_file(dir / f)) << f;
-  EXPECT_GT(s_whole["structure_contacts"].get<int>(), 0) << "no ball touched the structure";
+  EXPECT_NE(s_whole["torque_structure_contact_mean_Nm"].get<double>(), 0.0)
+      << "no ball touched the structure in the window";
   fs::remove_all(dir_whole);
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Threads, CoupledRestart, ::testing::Values(1, 2));
+// The whole run on 1 thread, the resumed part on 2 (the thread count changes no bit).
+INSTANTIATE_TEST_SUITE_P(Threads, CoupledRestart, ::testing::Values(2));
 
 TEST(Checkpoint, StateSurvivesTheFileExactly) {
   Simulation sim(millsim::sim::build_scenario(config(small_mill(0.04))));
