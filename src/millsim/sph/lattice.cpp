@@ -1,0 +1,274 @@
+#include "millsim/sph/lattice.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/spatial/closest_point.hpp"
+#include "millsim/spatial/triangle_grid.hpp"
+
+namespace millsim::sph {
+
+namespace {
+
+constexpr long long kMaxLatticePoints = 400'000'000;
+// Distances equal within this fraction of dp are ties between triangles sharing an edge or vertex.
+constexpr double kTieFraction = 1e-9;
+
+enum class Class : std::uint8_t { far, front_near, front, solid };
+
+struct Nearest {
+  double signed_distance = std::numeric_limits<double>::infinity();
+  Index surface = -1, triangle = -1;
+};
+
+// Signed distance of p to one surface's candidate triangles: the closest point decides the
+// distance; among triangles at (nearly) the same distance, the one seen most squarely from p
+// decides the sign, which is then right at edges and vertices of a closed, oriented mesh.
+struct SurfaceDistance {
+  double distance = std::numeric_limits<double>::infinity();
+  double cosine = 0.0;
+  Index triangle = -1;
+};
+
+}  // namespace
+
+Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
+                      const LatticeSpec& spec) {
+  const double dp = spec.dp_m;
+  if (!(dp > 0.0) || !std::isfinite(dp)) throw Error("SPH lattice: spacing must be positive");
+  if (!(spec.wall_depth_m >= 0.0)) throw Error("SPH lattice: wall depth must be >= 0");
+  if (spec.dimension != 2 && spec.dimension != 3) throw Error("SPH lattice: dimension 2 or 3");
+
+  std::vector<geometry::TriangleMesh> meshes(surfaces.size());
+  std::vector<const geometry::TriangleMesh*> mesh_ptrs;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 hi = Vec3::Constant(std::numeric_limits<double>::lowest());
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    meshes[s].name = surfaces[s]->name;
+    meshes[s].nodes_m = surfaces[s]->nodes_m;
+    meshes[s].triangles = surfaces[s]->triangles;
+    mesh_ptrs.push_back(&meshes[s]);
+    for (const Vec3& p : surfaces[s]->nodes_m) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  if (spec.lower_m[0] <= spec.upper_m[0]) {
+    lo = spec.lower_m;
+    hi = spec.upper_m;
+  } else {
+    if (lo[0] > hi[0]) throw Error("SPH lattice: no surfaces and no lattice box");
+    // A whole number of spacings, so that walls on the box faces lie half a spacing from the
+    // nearest lattice points.
+    const double margin = std::ceil((spec.wall_depth_m + dp) / dp - 1e-9) * dp;
+    lo -= Vec3::Constant(margin);
+    hi += Vec3::Constant(margin);
+  }
+  std::array<long long, 3> n{};
+  for (int d = 0; d < 3; ++d) {
+    const double cells = (hi[d] - lo[d]) / dp;
+    if (spec.periodic[d]) {
+      n[d] = std::llround(cells);
+      if (std::abs(cells - static_cast<double>(n[d])) > 1e-6 * cells)
+        throw Error(fmt::format("SPH lattice: periodic length {} m along axis {} is not a "
+                                "multiple of the spacing {} m",
+                                hi[d] - lo[d], d, dp));
+    } else {
+      n[d] = std::max(1LL, static_cast<long long>(std::floor(cells)));
+    }
+  }
+  if (spec.dimension == 2) n[2] = 1;
+  const long long total = n[0] * n[1] * n[2];
+  if (total > kMaxLatticePoints)
+    throw Error(fmt::format("SPH lattice: {} lattice points at dp = {} m is too many", total, dp));
+  auto point = [&](long long i, long long j, long long k) {
+    Vec3 p(lo[0] + (static_cast<double>(i) + 0.5) * dp, lo[1] + (static_cast<double>(j) + 0.5) * dp,
+           lo[2] + (static_cast<double>(k) + 0.5) * dp);
+    if (spec.dimension == 2) p[2] = spec.seed_m[2];
+    return p;
+  };
+
+  const double reach = spec.wall_depth_m + dp;
+  spatial::TriangleGrid grid;
+  if (!mesh_ptrs.empty()) grid = spatial::TriangleGrid(mesh_ptrs, reach, std::max(reach, dp));
+  const double tie = kTieFraction * dp;
+
+  std::vector<Class> cls(static_cast<std::size_t>(total), Class::far);
+  std::vector<Nearest> nearest(static_cast<std::size_t>(total));
+  parallel_for(static_cast<std::size_t>(total), [&](std::size_t idx) {
+    const long long i = static_cast<long long>(idx) % n[0];
+    const long long j = (static_cast<long long>(idx) / n[0]) % n[1];
+    const long long k = static_cast<long long>(idx) / (n[0] * n[1]);
+    const Vec3 p = point(i, j, k);
+    std::vector<SurfaceDistance> best(surfaces.size());
+    if (!mesh_ptrs.empty()) {
+      const auto [first, last] = grid.candidates(p);
+      for (const auto* r = first; r != last; ++r) {
+        const auto& m = meshes[r->surface];
+        const auto& t = m.triangles[r->triangle];
+        const Vec3& a = m.nodes_m[t[0]];
+        const Vec3& b = m.nodes_m[t[1]];
+        const Vec3& c = m.nodes_m[t[2]];
+        const Vec3 normal = (b - a).cross(c - a).normalized();
+        const Vec3 q = spatial::closest_point_on_triangle(p, a, b, c).point;
+        const double dist = (p - q).norm();
+        if (dist > reach) continue;
+        const double cosine = dist > tie ? (p - q).dot(normal) / dist : 0.0;
+        auto& cur = best[r->surface];
+        if (dist < cur.distance - tie ||
+            (dist <= cur.distance + tie && std::abs(cosine) > std::abs(cur.cosine))) {
+          cur.distance = std::min(dist, cur.distance);
+          cur.cosine = cosine;
+          cur.triangle = r->triangle;
+        }
+      }
+    }
+    Nearest nr;
+    for (std::size_t s = 0; s < best.size(); ++s) {
+      if (best[s].triangle < 0) continue;
+      const double sd = best[s].cosine > 0.0 ? best[s].distance : -best[s].distance;
+      if (sd < nr.signed_distance) nr = Nearest{sd, static_cast<Index>(s), best[s].triangle};
+    }
+    nearest[idx] = nr;
+    if (nr.surface < 0) {
+      cls[idx] = Class::far;
+    } else if (nr.signed_distance <= 0.0) {
+      cls[idx] = Class::solid;
+    } else {
+      cls[idx] = nr.signed_distance >= 0.5 * dp * (1.0 - 1e-6) ? Class::front : Class::front_near;
+    }
+  });
+
+  // Flood the fluid region from the seed through every point not behind a surface.
+  auto index_of = [&](const Vec3& p) -> long long {
+    long long ijk[3];
+    for (int d = 0; d < 3; ++d) {
+      ijk[d] = static_cast<long long>(std::floor((p[d] - lo[d]) / dp));
+      if (spec.dimension == 2 && d == 2) ijk[d] = 0;
+      if (ijk[d] < 0 || ijk[d] >= n[d]) return -1;
+    }
+    return (ijk[2] * n[1] + ijk[1]) * n[0] + ijk[0];
+  };
+  const long long seed = index_of(spec.seed_m);
+  if (seed < 0 || cls[seed] == Class::solid)
+    throw Error(fmt::format("SPH lattice: the seed point ({:.4g}, {:.4g}, {:.4g}) m is not inside "
+                            "the fluid region enclosed by the walls",
+                            spec.seed_m[0], spec.seed_m[1], spec.seed_m[2]));
+  std::vector<std::uint8_t> reached(static_cast<std::size_t>(total), 0);
+  std::deque<long long> queue{seed};
+  reached[seed] = 1;
+  const int dims = spec.dimension;
+  while (!queue.empty()) {
+    const long long idx = queue.front();
+    queue.pop_front();
+    long long ijk[3] = {idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1])};
+    for (int d = 0; d < dims; ++d) {
+      for (int step = -1; step <= 1; step += 2) {
+        long long nb[3] = {ijk[0], ijk[1], ijk[2]};
+        nb[d] += step;
+        if (nb[d] < 0 || nb[d] >= n[d]) {
+          if (!spec.periodic[d])
+            throw Error(fmt::format(
+                "SPH lattice: the fluid region is not closed: it reaches the edge of the "
+                "lattice box along axis {} (check that the walls enclose the seed point)",
+                d));
+          nb[d] = (nb[d] + n[d]) % n[d];
+        }
+        const long long j = (nb[2] * n[1] + nb[1]) * n[0] + nb[0];
+        if (reached[j] || cls[j] == Class::solid) continue;
+        reached[j] = 1;
+        queue.push_back(j);
+      }
+    }
+  }
+
+  Lattice out;
+  out.cell_volume = spec.dimension == 2 ? dp * dp : dp * dp * dp;
+  for (long long idx = 0; idx < total; ++idx) {
+    const long long i = idx % n[0], j = (idx / n[0]) % n[1], k = idx / (n[0] * n[1]);
+    const Vec3 p = point(i, j, k);
+    if (reached[idx]) {
+      if (cls[idx] == Class::front || cls[idx] == Class::far) out.fluid_points_m.push_back(p);
+      continue;
+    }
+    const Nearest& nr = nearest[idx];
+    if (cls[idx] != Class::solid || -nr.signed_distance > spec.wall_depth_m) continue;
+    // Attach to the triangle: barycentric coordinates of the projection onto its plane.
+    const auto& s = *surfaces[nr.surface];
+    const auto& t = s.triangles[nr.triangle];
+    const Vec3& a = s.nodes_m[t[0]];
+    const Vec3 e1 = s.nodes_m[t[1]] - a, e2 = s.nodes_m[t[2]] - a;
+    const Vec3 normal = e1.cross(e2).normalized();
+    const double offset = (p - a).dot(normal);
+    const Vec3 r = p - offset * normal - a;
+    const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+    const double r1 = r.dot(e1), r2 = r.dot(e2);
+    const double det = d11 * d22 - d12 * d12;
+    const double l1 = (d22 * r1 - d12 * r2) / det;
+    const double l2 = (d11 * r2 - d12 * r1) / det;
+    out.walls.add(nr.surface, nr.triangle, {1.0 - l1 - l2, l1, l2}, offset, out.cell_volume, p);
+  }
+  return out;
+}
+
+std::vector<Vec3> fill_to_volume(const std::vector<Vec3>& points_m, double cell_volume,
+                                 double volume, const Vec3& gravity_m_s2) {
+  const double count_d = std::round(volume / cell_volume);
+  if (!(count_d >= 1.0))
+    throw Error(fmt::format("SPH fill: a volume of {:.4g} m³ holds no particle of {:.4g} m³",
+                            volume, cell_volume));
+  const auto count = static_cast<std::size_t>(count_d);
+  if (count > points_m.size())
+    throw Error(fmt::format("SPH fill: the volume {:.4g} m³ is more than the fluid region "
+                            "holds ({:.4g} m³)",
+                            volume, static_cast<double>(points_m.size()) * cell_volume));
+  const Vec3 down = gravity_m_s2.norm() > 0.0 ? gravity_m_s2.normalized() : Vec3(0.0, -1.0, 0.0);
+  std::vector<std::size_t> order(points_m.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  // Lowest first; ties (one lattice level) in lattice order, so the fill is reproducible.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return points_m[a].dot(down) > points_m[b].dot(down);
+  });
+  order.resize(count);
+  std::sort(order.begin(), order.end());
+  std::vector<Vec3> out;
+  out.reserve(count);
+  for (std::size_t i : order) out.push_back(points_m[i]);
+  return out;
+}
+
+std::vector<Vec3> points_in_box(const std::vector<Vec3>& points_m, const Vec3& lower_m,
+                                const Vec3& upper_m) {
+  std::vector<Vec3> out;
+  for (const Vec3& p : points_m)
+    if ((p.array() >= lower_m.array()).all() && (p.array() <= upper_m.array()).all())
+      out.push_back(p);
+  return out;
+}
+
+}  // namespace millsim::sph
+
+namespace millsim::sph {
+
+Fluid fluid_at_rest(const std::vector<Vec3>& points_m, double cell_volume, const Tait& eos,
+                    const Vec3& gravity_m_s2, double dp_m) {
+  Fluid fluid;
+  const double g = gravity_m_s2.norm();
+  const Vec3 up = g > 0.0 ? Vec3(-gravity_m_s2 / g) : Vec3(0.0, 1.0, 0.0);
+  double top = std::numeric_limits<double>::lowest();
+  for (const Vec3& p : points_m) top = std::max(top, p.dot(up));
+  const double surface = top + 0.5 * dp_m;
+  for (const Vec3& p : points_m) {
+    const double pressure = eos.background_Pa + eos.rho0_kg_m3 * g * (surface - p.dot(up));
+    const double rho = eos.density(pressure);
+    fluid.add(p, Vec3::Zero(), rho, rho * cell_volume);
+  }
+  return fluid;
+}
+
+}  // namespace millsim::sph

@@ -1,0 +1,89 @@
+// Cell binning of fluid and boundary particles for the SPH neighbour lists, with periodic axes.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "millsim/core/types.hpp"
+
+namespace millsim::sph {
+
+class CellBins {
+ public:
+  CellBins() = default;
+  // Cells of edge >= cell_m over [lower, upper]; a periodic axis wraps (at least 3 cells).
+  CellBins(const Vec3& lower_m, const Vec3& upper_m, double cell_m, std::array<bool, 3> periodic,
+           int dimension);
+
+  // Bins the points of two sets (index j < first.size() is first[j], else second[j − size]);
+  // returns the index of the first point outside the box, or -1.
+  Index build(const std::vector<Vec3>& first, const std::vector<Vec3>& second);
+
+  // The order of the points of `first` sorted by cell (valid after build()).
+  std::vector<Index> first_in_cell_order() const;
+
+  // x_a − x_b, by the nearest periodic image.
+  Vec3 separation(const Vec3& a, const Vec3& b) const {
+    Vec3 r = a - b;
+    if (any_periodic_)
+      for (int d = 0; d < 3; ++d)
+        if (periodic_[d]) r[d] -= period_[d] * std::round(r[d] / period_[d]);
+    return r;
+  }
+  // Wraps a position into the box along the periodic axes.
+  void wrap(Vec3& p) const {
+    if (!any_periodic_) return;
+    for (int d = 0; d < 3; ++d)
+      if (periodic_[d]) p[d] -= period_[d] * std::floor((p[d] - lower_[d]) / period_[d]);
+  }
+
+  // Calls f(j) for every binned point j in the cells around p's cell.
+  template <class F>
+  void for_each_near(const Vec3& p, const F& f) const {
+    std::array<int, 3> c = cell_of(p);
+    const int zr = dims_[2] > 1 ? 1 : 0;
+    for (int dz = -zr; dz <= zr; ++dz) {
+      int z = c[2] + dz;
+      if (!wrap_index(z, 2)) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        int y = c[1] + dy;
+        if (!wrap_index(y, 1)) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          int x = c[0] + dx;
+          if (!wrap_index(x, 0)) continue;
+          const int cell = (z * dims_[1] + y) * dims_[0] + x;
+          for (Index k = start_[cell]; k < start_[cell + 1]; ++k) f(sorted_[k]);
+        }
+      }
+    }
+  }
+
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    std::array<int, 3> c{};
+    for (int d = 0; d < 3; ++d) {
+      int v = static_cast<int>(std::floor((p[d] - lower_[d]) * inverse_cell_[d]));
+      c[d] = v < 0 ? 0 : (v >= dims_[d] ? dims_[d] - 1 : v);
+    }
+    return c;
+  }
+
+ private:
+  bool wrap_index(int& v, int d) const {
+    if (v >= 0 && v < dims_[d]) return true;
+    if (!periodic_[d]) return false;
+    v = (v + dims_[d]) % dims_[d];
+    return true;
+  }
+  bool inside(const Vec3& p) const;
+
+  Vec3 lower_ = Vec3::Zero(), upper_ = Vec3::Zero(), period_ = Vec3::Zero();
+  Vec3 inverse_cell_ = Vec3::Ones();
+  std::array<int, 3> dims_{1, 1, 1};
+  std::array<bool, 3> periodic_{false, false, false};
+  bool any_periodic_ = false;
+  std::size_t first_count_ = 0;
+  std::vector<Index> start_, sorted_;
+  std::vector<int> cell_;
+};
+
+}  // namespace millsim::sph

@@ -1,0 +1,605 @@
+#include "millsim/sph/system.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+
+namespace millsim::sph {
+
+namespace {
+
+// η² = 0.01 h² keeps the viscous terms finite for nearly coincident particles (Monaghan 1992).
+constexpr double kEta2Fraction = 0.01;
+constexpr double kDefaultFreeSurface2D = 1.5;  // ∇·r below which a particle is at the surface
+constexpr double kDefaultFreeSurface3D = 2.4;
+
+// Fourtakas et al. (2019), eq. 10: the density difference of the hydrostatic pressure field
+// between b and a, ρ₀[(1 + ρ₀ g·(x_b − x_a)/B)^(1/γ) − 1], for the diffusion term to leave alone;
+// to first order in ρ₀ g·x_ba/B (< 10⁻³ over a kernel support at c₀ ≥ 10 √(g H)) it is
+// ρ₀ g·x_ba / c₀², which spares a pow() per pair.
+inline double hydrostatic_density_difference(double rho0_over_c02, const Vec3& g,
+                                             const Vec3& x_ba) {
+  return rho0_over_c02 * g.dot(x_ba);
+}
+
+}  // namespace
+
+SphSystem::SphSystem(Fluid fluid, WallParticles walls,
+                     std::vector<const geometry::Surface*> surfaces, SphSettings settings)
+    : fluid_(std::move(fluid)),
+      walls_(std::move(walls)),
+      surfaces_(std::move(surfaces)),
+      settings_(settings) {
+  if (!(settings_.dp_m > 0.0)) throw Error("SPH: particle spacing must be positive");
+  if (settings_.dimension != 2 && settings_.dimension != 3)
+    throw Error("SPH: dimension must be 2 or 3");
+  if (!(settings_.eos.c0_m_s > 0.0)) throw Error("SPH: speed of sound must be positive");
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Index s = walls_.surface[w];
+    if (s < 0 || static_cast<std::size_t>(s) >= surfaces_.size() ||
+        walls_.triangle[w] < 0 ||
+        static_cast<std::size_t>(walls_.triangle[w]) >= surfaces_[s]->triangles.size())
+      throw Error("SPH: a boundary particle refers to a surface or triangle that does not exist");
+  }
+  if (settings_.free_surface_divergence <= 0.0)
+    settings_.free_surface_divergence =
+        settings_.dimension == 2 ? kDefaultFreeSurface2D : kDefaultFreeSurface3D;
+  list_radius_m_ = settings_.support_m() * (1.0 + settings_.skin_fraction);
+  bins_ = CellBins(settings_.domain_lower_m, settings_.domain_upper_m, list_radius_m_,
+                   settings_.periodic, settings_.dimension);
+  loads_.assign(surfaces_.size(), SurfaceLoad{});
+  node_forces_.resize(surfaces_.size());
+  for (std::size_t s = 0; s < surfaces_.size(); ++s)
+    node_forces_[s].assign(surfaces_[s]->node_count(), Vec3::Zero());
+  shift_.assign(fluid_.size(), Vec3::Zero());
+}
+
+void SphSystem::initialise() {
+  update_wall_kinematics(0.0);
+  rebuild_neighbours();
+  density_rates();  // the shifting of the first step; the density itself starts as given
+  forces();
+  const SphEnergy e = energy();
+  initial_mechanical_J_ = e.kinetic_J + e.potential_J + e.internal_J;
+  wall_work_J_ = 0.0;
+}
+
+double SphSystem::stable_dt_s(double v_expected_m_s) const {
+  const double h = settings_.h_m();
+  double dt = settings_.courant * h / (settings_.eos.c0_m_s + v_expected_m_s);
+  if (settings_.viscosity_Pa_s > 0.0)
+    dt = std::min(dt, settings_.viscous_coefficient * h * h * settings_.eos.rho0_kg_m3 /
+                          settings_.viscosity_Pa_s);
+  const double g = settings_.gravity_m_s2.norm();
+  if (g > 0.0) dt = std::min(dt, settings_.force_coefficient * std::sqrt(h / g));
+  return dt;
+}
+
+void SphSystem::update_wall_kinematics(double dt_s) {
+  parallel_for(walls_.size(), [&](std::size_t w) {
+    const auto& s = *surfaces_[walls_.surface[w]];
+    const auto& t = s.triangles[walls_.triangle[w]];
+    const auto& lam = walls_.weight[w];
+    const Vec3 &xa = s.nodes_m[t[0]], &xb = s.nodes_m[t[1]], &xc = s.nodes_m[t[2]];
+    const Vec3 &va = s.velocities_m_s[t[0]], &vb = s.velocities_m_s[t[1]],
+               &vc = s.velocities_m_s[t[2]];
+    const Vec3 e1 = xb - xa, e2 = xc - xa;
+    const Vec3 m = e1.cross(e2);
+    const double mn = m.norm();
+    const Vec3 n = m / mn;
+    // d/dt of the unit normal: ṅ = (ṁ − n (n·ṁ)) / |m|, ṁ = ė₁ × e₂ + e₁ × ė₂.
+    const Vec3 m_dot = (vb - va).cross(e2) + e1.cross(vc - va);
+    const Vec3 n_dot = (m_dot - n * n.dot(m_dot)) / mn;
+    const double d = walls_.offset_m[w];
+    walls_.position_m[w] = lam[0] * xa + lam[1] * xb + lam[2] * xc + d * n;
+    const Vec3 v = lam[0] * va + lam[1] * vb + lam[2] * vc + d * n_dot;
+    walls_.acceleration_m_s2[w] = dt_s > 0.0 ? Vec3((v - walls_.velocity_m_s[w]) / dt_s)
+                                             : Vec3(Vec3::Zero());
+    walls_.velocity_m_s[w] = v;
+  });
+}
+
+bool SphSystem::needs_rebuild() const {
+  // A pair first comes within the support when the two have together moved by the skin.
+  const double half_skin = 0.5 * (list_radius_m_ - settings_.support_m());
+  const double limit2 = half_skin * half_skin;
+  const std::size_t nf = fluid_.size();
+  for (std::size_t i = 0; i < nf; ++i)
+    if (bins_.separation(fluid_.position_m[i], fluid_at_build_[i]).squaredNorm() > limit2)
+      return true;
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    if ((walls_.position_m[w] - wall_at_build_[w]).squaredNorm() > limit2) return true;
+  return false;
+}
+
+void SphSystem::rebuild_neighbours() {
+  ++rebuilds_;
+  auto report_outside = [&](Index outside) {
+    if (outside < 0) return;
+    const bool is_fluid = static_cast<std::size_t>(outside) < fluid_.size();
+    const Vec3& p = is_fluid ? fluid_.position_m[outside]
+                             : walls_.position_m[outside - static_cast<Index>(fluid_.size())];
+    throw InstabilityError(fmt::format(
+        "{} particle {} left the SPH domain at step {} (position {:.4g}, {:.4g}, {:.4g} m): "
+        "it passed through a wall or the flow became unstable; reduce the time step "
+        "(pulp.courant) or refine the spacing (pulp.dp_m)",
+        is_fluid ? "pulp" : "boundary",
+        is_fluid ? fluid_.id[outside] : outside - static_cast<Index>(fluid_.size()), steps_,
+        p[0], p[1], p[2]));
+  };
+  // Sort the fluid by cell for memory locality, then bin everything again in that order.
+  report_outside(bins_.build(fluid_.position_m, walls_.position_m));
+  const std::vector<Index> order = bins_.first_in_cell_order();
+  auto permute = [&](auto& v) {
+    auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+  };
+  permute(fluid_.position_m);
+  permute(fluid_.velocity_m_s);
+  permute(fluid_.acceleration_m_s2);
+  permute(fluid_.density_kg_m3);
+  permute(fluid_.density_rate);
+  permute(fluid_.mass_kg);
+  permute(fluid_.pressure_Pa);
+  permute(fluid_.id);
+  permute(shift_);
+  bins_.build(fluid_.position_m, walls_.position_m);
+
+  const std::size_t nf = fluid_.size(), nw = walls_.size();
+  const double r2max = list_radius_m_ * list_radius_m_;
+  // Two passes per list: count, then fill in the fixed order of the cell scan.
+  auto build_list = [&](std::size_t count, const auto& position, bool want_fluid,
+                        bool want_wall, bool skip_self, std::vector<Index>& start,
+                        std::vector<Index>& list) {
+    start.assign(count + 1, 0);
+    auto visit = [&](std::size_t i, auto&& emit) {
+      const Vec3& p = position(i);
+      bins_.for_each_near(p, [&](Index j) {
+        const bool j_fluid = static_cast<std::size_t>(j) < nf;
+        if (j_fluid ? !want_fluid : !want_wall) return;
+        if (skip_self && j == static_cast<Index>(i)) return;
+        const Vec3& q = j_fluid ? fluid_.position_m[j] : walls_.position_m[j - nf];
+        if (bins_.separation(p, q).squaredNorm() < r2max)
+          emit(j_fluid ? j : j - static_cast<Index>(nf));
+      });
+    };
+    parallel_for(count, [&](std::size_t i) {
+      Index c = 0;
+      visit(i, [&](Index) { ++c; });
+      start[i + 1] = c;
+    });
+    for (std::size_t i = 0; i < count; ++i) start[i + 1] += start[i];
+    list.resize(static_cast<std::size_t>(start[count]));
+    parallel_for(count, [&](std::size_t i) {
+      Index k = start[i];
+      visit(i, [&](Index j) { list[k++] = j; });
+    });
+  };
+  auto fluid_pos = [&](std::size_t i) -> const Vec3& { return fluid_.position_m[i]; };
+  auto wall_pos = [&](std::size_t w) -> const Vec3& { return walls_.position_m[w]; };
+  build_list(nf, fluid_pos, true, false, true, ff_start_, ff_);
+  build_list(nf, fluid_pos, false, true, false, fw_start_, fw_);
+  build_list(nw, wall_pos, true, false, false, wf_start_, wf_);
+  fluid_at_build_ = fluid_.position_m;
+  wall_at_build_ = walls_.position_m;
+}
+
+void SphSystem::density_rates() {
+  with_kernel(settings_.kernel, settings_.h_m(), settings_.dimension,
+              [&](const auto& kernel) { density_rates_with(kernel); });
+}
+
+void SphSystem::forces() {
+  with_kernel(settings_.kernel, settings_.h_m(), settings_.dimension,
+              [&](const auto& kernel) { forces_with(kernel); });
+  book_loads();
+}
+
+// Continuity equation with δ-SPH diffusion, and the particle-shifting gradient, at the current
+// positions and velocities.
+template <class K>
+void SphSystem::density_rates_with(const K& kernel) {
+  const SphSettings& st = settings_;
+  const Tait& eos = st.eos;
+  const double h = st.h_m();
+  const double support2 = kernel.support() * kernel.support();
+  const double c0 = eos.c0_m_s;
+  const double diffusion = 2.0 * st.delta * h * c0;  // Molteni & Colagrossi (2009), eq. 11
+  const bool fourtakas = st.diffusion == DensityDiffusion::fourtakas;
+  const bool diffuse = st.diffusion != DensityDiffusion::none;
+  const double rho0_over_c02 = eos.rho0_kg_m3 / (c0 * c0);
+  const Vec3 g = st.gravity_m_s2;
+  const bool shifting = st.shifting;
+  Fluid& f = fluid_;
+  const WallParticles& wp = walls_;
+  parallel_for(f.size(), [&](std::size_t a) {
+    const Vec3& xa = f.position_m[a];
+    const Vec3& va = f.velocity_m_s[a];
+    const double rho_a = f.density_kg_m3[a];
+    double drho = 0.0, diff = 0.0, div_r = 0.0;
+    Vec3 grad_c = Vec3::Zero();
+    for (Index k = ff_start_[a]; k < ff_start_[a + 1]; ++k) {
+      const Index b = ff_[k];
+      const Vec3 r = bins_.separation(xa, f.position_m[b]);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      const double F = kernel.gradient_factor(std::sqrt(r2));
+      const double m_b = f.mass_kg[b], rho_b = f.density_kg_m3[b];
+      drho += m_b * (va - f.velocity_m_s[b]).dot(r) * F;
+      const double V_b = m_b / rho_b;
+      if (diffuse) {
+        double d_rho = rho_b - rho_a;
+        if (fourtakas) d_rho -= hydrostatic_density_difference(rho0_over_c02, g, -r);
+        diff += d_rho * F * V_b;
+      }
+      if (shifting) {
+        grad_c += (V_b * F) * r;
+        div_r -= V_b * r2 * F;
+      }
+    }
+    // The wall's own velocity (Adami et al. 2012 use it in the continuity equation too).
+    for (Index k = fw_start_[a]; k < fw_start_[a + 1]; ++k) {
+      const Index w = fw_[k];
+      const Vec3 r = bins_.separation(xa, wp.position_m[w]);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      const double F = kernel.gradient_factor(std::sqrt(r2));
+      drho += rho_a * wp.volume[w] * (va - wp.velocity_m_s[w]).dot(r) * F;
+      if (shifting) {
+        grad_c += (wp.volume[w] * F) * r;
+        div_r -= wp.volume[w] * r2 * F;
+      }
+    }
+    // δ-SPH: D_a = δ h c₀ Σ ψ_ab·∇W V_b with ψ_ab·∇W = −2 (ρ_b − ρ_a) F (Antuono et al. 2010).
+    f.density_rate[a] = drho - diffusion * diff;
+    if (shifting) {
+      // Skillen et al. (2013): δr = −A h |v| Δt ∇C, off at the free surface; Δt applied in step().
+      shift_[a] = div_r < st.free_surface_divergence
+                      ? Vec3(Vec3::Zero())
+                      : Vec3(-st.shifting_coefficient * h * va.norm() * grad_c);
+    }
+  });
+}
+
+// Pressure from the equation of state, the boundary particles' extrapolated state, the momentum
+// equation of the fluid and the reaction on the boundary particles.
+template <class K>
+void SphSystem::forces_with(const K& kernel) {
+  const SphSettings& st = settings_;
+  const Tait& eos = st.eos;
+  const double h = st.h_m();
+  const double eta2 = kEta2Fraction * h * h;
+  const double support2 = kernel.support() * kernel.support();
+  const double c0 = eos.c0_m_s;
+  const double two_mu = 2.0 * st.viscosity_Pa_s;
+  const double alpha = st.alpha;
+  const Vec3 g = st.gravity_m_s2;
+  const std::size_t nf = fluid_.size();
+  Fluid& f = fluid_;
+  WallParticles& wp = walls_;
+
+  parallel_for(nf, [&](std::size_t a) { f.pressure_Pa[a] = eos.pressure_Pa(f.density_kg_m3[a]); });
+
+  // Boundary particles: pressure extrapolated from the fluid with the wall's acceleration, and
+  // the no-slip velocity 2 v_w − ṽ (Adami, Hu & Adams 2012, eqs. 22-23, 27).
+  parallel_for(wp.size(), [&](std::size_t w) {
+    const Vec3& xw = wp.position_m[w];
+    double sum_w = 0.0, sum_p = 0.0;
+    Vec3 sum_rho_r = Vec3::Zero(), sum_v = Vec3::Zero();
+    for (Index k = wf_start_[w]; k < wf_start_[w + 1]; ++k) {
+      const Index b = wf_[k];
+      const Vec3 r = bins_.separation(xw, f.position_m[b]);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      const double W = kernel.value(std::sqrt(r2));
+      sum_w += W;
+      sum_p += f.pressure_Pa[b] * W;
+      sum_rho_r += (f.density_kg_m3[b] * W) * r;
+      sum_v += W * f.velocity_m_s[b];
+    }
+    if (sum_w > 0.0) {
+      // Wall suction would glue the fluid to the wall (tensile instability): p_w ≥ 0.
+      const double p = (sum_p + (g - wp.acceleration_m_s2[w]).dot(sum_rho_r)) / sum_w;
+      wp.pressure_Pa[w] = std::max(p, 0.0);
+      wp.no_slip_velocity_m_s[w] = 2.0 * wp.velocity_m_s[w] - sum_v / sum_w;
+    } else {
+      wp.pressure_Pa[w] = eos.background_Pa;
+      wp.no_slip_velocity_m_s[w] = wp.velocity_m_s[w];
+    }
+    wp.density_kg_m3[w] = eos.density(wp.pressure_Pa[w]);
+  });
+
+  // The acceleration of fluid particle a by wall particle w (pressure and viscosity): one
+  // function for the fluid's gather and for the reaction on the wall, so the two are equal and
+  // opposite to the last bit.
+  const bool no_slip = st.no_slip;
+  auto wall_pair = [&](std::size_t a, Index w, const Vec3& r, double r2, double F) {
+    const double rho_a = f.density_kg_m3[a], rho_w = wp.density_kg_m3[w];
+    const double m_w = rho_w * wp.volume[w];  // fixed volume, density from the wall pressure
+    const double p_term = f.pressure_Pa[a] / (rho_a * rho_a) + wp.pressure_Pa[w] / (rho_w * rho_w);
+    Vec3 acc = (-m_w * p_term * F) * r;
+    const double vr = (f.velocity_m_s[a] - wp.velocity_m_s[w]).dot(r);
+    if (vr < 0.0 && alpha > 0.0) {
+      const double mu_ab = h * vr / (r2 + eta2);
+      const double pi_ab = -alpha * c0 * mu_ab / (0.5 * (rho_a + rho_w));
+      acc -= (m_w * pi_ab * F) * r;
+    }
+    if (no_slip && two_mu > 0.0) {
+      const Vec3 v_visc = f.velocity_m_s[a] - wp.no_slip_velocity_m_s[w];
+      acc += (m_w * two_mu / (rho_a * rho_w) * r2 * F / (r2 + eta2)) * v_visc;
+    }
+    return acc;
+  };
+
+  const bool planar = st.dimension == 2;
+  parallel_for(nf, [&](std::size_t a) {
+    const Vec3& xa = f.position_m[a];
+    const Vec3& va = f.velocity_m_s[a];
+    const double rho_a = f.density_kg_m3[a];
+    const double pa_term = f.pressure_Pa[a] / (rho_a * rho_a);
+    Vec3 acc = g;
+    for (Index k = ff_start_[a]; k < ff_start_[a + 1]; ++k) {
+      const Index b = ff_[k];
+      const Vec3 r = bins_.separation(xa, f.position_m[b]);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      const double F = kernel.gradient_factor(std::sqrt(r2));
+      const double m_b = f.mass_kg[b], rho_b = f.density_kg_m3[b];
+      const Vec3 v_ab = va - f.velocity_m_s[b];
+      const double vr = v_ab.dot(r);
+      // Pressure (Monaghan 1992, eq. 3.3) and artificial viscosity (eq. 4.1).
+      double scalar = -m_b * (pa_term + f.pressure_Pa[b] / (rho_b * rho_b));
+      if (vr < 0.0 && alpha > 0.0) {
+        const double mu_ab = h * vr / (r2 + eta2);
+        scalar += m_b * alpha * c0 * mu_ab / (0.5 * (rho_a + rho_b));
+      }
+      acc += (scalar * F) * r;
+      // Laminar viscosity (Morris, Fox & Zhu 1997, eq. 8).
+      if (two_mu > 0.0) acc += (m_b * two_mu / (rho_a * rho_b) * r2 * F / (r2 + eta2)) * v_ab;
+    }
+    for (Index k = fw_start_[a]; k < fw_start_[a + 1]; ++k) {
+      const Index w = fw_[k];
+      const Vec3 r = bins_.separation(xa, wp.position_m[w]);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      acc += wall_pair(a, w, r, r2, kernel.gradient_factor(std::sqrt(r2)));
+    }
+    // In 2-D the motion stays in the plane: the out-of-plane component is round-off, and left to
+    // itself the compressed layer would buckle out of the plane.
+    if (planar) acc[2] = 0.0;
+    f.acceleration_m_s2[a] = acc;
+  });
+
+  // Reaction on the boundary particles, gathered per wall particle over the same pair function.
+  parallel_for(wp.size(), [&](std::size_t w) {
+    const Vec3& xw = wp.position_m[w];
+    Vec3 force = Vec3::Zero();
+    for (Index k = wf_start_[w]; k < wf_start_[w + 1]; ++k) {
+      const Index a = wf_[k];
+      const Vec3 r = bins_.separation(f.position_m[a], xw);
+      const double r2 = r.squaredNorm();
+      if (r2 >= support2) continue;
+      const double F = kernel.gradient_factor(std::sqrt(r2));
+      force -= f.mass_kg[a] * wall_pair(static_cast<std::size_t>(a), static_cast<Index>(w), r,
+                                        r2, F);
+    }
+    wp.force_N[w] = force;
+  });
+}
+
+void SphSystem::book_loads() {
+  for (auto& l : loads_) l = SurfaceLoad{};
+  for (auto& nfv : node_forces_) std::fill(nfv.begin(), nfv.end(), Vec3::Zero());
+  double power = 0.0;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Index s = walls_.surface[w];
+    const Vec3& F = walls_.force_N[w];
+    const auto& t = surfaces_[s]->triangles[walls_.triangle[w]];
+    for (int i = 0; i < 3; ++i) node_forces_[s][t[i]] += walls_.weight[w][i] * F;
+    loads_[s].force_N += F;
+    const Vec3& x = walls_.position_m[w];
+    loads_[s].torque_z_Nm += x[0] * F[1] - x[1] * F[0];
+    power -= F.dot(walls_.velocity_m_s[w]);
+  }
+  wall_power_W_ = power;
+}
+
+void SphSystem::step(double dt_s) {
+  // Kick-drift-kick with the density advanced like a position, from the half-step velocities
+  // (the continuity equation), before the forces that depend on it: the acoustic mode is then a
+  // leapfrog, stable for c₀Δt/h below the Courant limit (cf. Zhang, Hu & Adams 2017, eq. 16).
+  const double half = 0.5 * dt_s;
+  const std::size_t nf = fluid_.size();
+  Fluid& f = fluid_;
+  const bool shifting = settings_.shifting;
+  parallel_for(nf, [&](std::size_t a) {
+    f.velocity_m_s[a] += half * f.acceleration_m_s2[a];
+    f.position_m[a] += dt_s * f.velocity_m_s[a];
+    if (shifting) f.position_m[a] += dt_s * shift_[a];
+    bins_.wrap(f.position_m[a]);
+  });
+  const double power_before = wall_power_W_;
+  update_wall_kinematics(dt_s);
+  if (needs_rebuild()) rebuild_neighbours();
+  density_rates();
+  parallel_for(nf, [&](std::size_t a) { f.density_kg_m3[a] += dt_s * f.density_rate[a]; });
+  forces();
+  parallel_for(nf, [&](std::size_t a) { f.velocity_m_s[a] += half * f.acceleration_m_s2[a]; });
+  wall_work_J_ += half * (power_before + wall_power_W_);
+  ++steps_;
+  check_state(dt_s);
+}
+
+void SphSystem::check_state(double dt_s) const {
+  const std::size_t nf = fluid_.size();
+  const Fluid& f = fluid_;
+  const double rho0 = settings_.eos.rho0_kg_m3;
+  double v2max = 0.0, a2max = 0.0;
+  for (std::size_t a = 0; a < nf; ++a) {
+    const double v2 = f.velocity_m_s[a].squaredNorm(), a2 = f.acceleration_m_s2[a].squaredNorm();
+    const double rho = f.density_kg_m3[a];
+    if (!std::isfinite(v2) || !std::isfinite(a2) || !std::isfinite(rho) ||
+        !f.position_m[a].allFinite())
+      throw InstabilityError(fmt::format(
+          "pulp particle {} has a non-finite state at step {} (position {:.4g}, {:.4g}, "
+          "{:.4g} m): the SPH integration diverged; reduce the time step (pulp.courant)",
+          f.id[a], steps_, f.position_m[a][0], f.position_m[a][1], f.position_m[a][2]));
+    if (std::abs(rho / rho0 - 1.0) > settings_.max_density_variation)
+      throw InstabilityError(fmt::format(
+          "pulp particle {} has density {:.6g} kg/m³ at step {} (position {:.4g}, {:.4g}, "
+          "{:.4g} m), {:.3g} % from the reference {:.6g}: more than the {:.3g} % a weakly "
+          "compressible fluid allows; raise the speed of sound (pulp.speed_of_sound_m_s) or "
+          "reduce the time step",
+          f.id[a], rho, steps_, f.position_m[a][0], f.position_m[a][1], f.position_m[a][2],
+          100.0 * (rho / rho0 - 1.0), rho0, 100.0 * settings_.max_density_variation));
+    v2max = std::max(v2max, v2);
+    a2max = std::max(a2max, a2);
+  }
+  const double h = settings_.h_m();
+  const double tol = settings_.limit_tolerance;
+  const double acoustic = settings_.courant * h / (settings_.eos.c0_m_s + std::sqrt(v2max));
+  if (dt_s > tol * acoustic)
+    throw InstabilityError(fmt::format(
+        "SPH time step {:.4g} s exceeds {} times the acoustic limit {:.4g} s at step {} (flow "
+        "speed {:.4g} m/s against the speed of sound {:.4g} m/s); raise pulp.speed_of_sound_m_s "
+        "or lower pulp.courant",
+        dt_s, tol, acoustic, steps_, std::sqrt(v2max), settings_.eos.c0_m_s));
+  if (a2max > 0.0) {
+    const double force = settings_.force_coefficient * std::sqrt(h / std::sqrt(a2max));
+    if (dt_s > tol * force)
+      throw InstabilityError(fmt::format(
+          "SPH time step {:.4g} s exceeds {} times the force limit {:.4g} s at step {} (particle "
+          "acceleration {:.4g} m/s²): the flow is too violent for the step; lower pulp.courant",
+          dt_s, tol, force, steps_, std::sqrt(a2max)));
+  }
+}
+
+double SphSystem::total_mass_kg() const {
+  return std::accumulate(fluid_.mass_kg.begin(), fluid_.mass_kg.end(), 0.0);
+}
+
+Vec3 SphSystem::total_momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t a = 0; a < fluid_.size(); ++a) p += fluid_.mass_kg[a] * fluid_.velocity_m_s[a];
+  return p;
+}
+
+double SphSystem::max_speed_m_s() const {
+  double v2 = 0.0;
+  for (const Vec3& v : fluid_.velocity_m_s) v2 = std::max(v2, v.squaredNorm());
+  return std::sqrt(v2);
+}
+
+double SphSystem::max_pressure_Pa() const {
+  double p = 0.0;
+  for (double x : fluid_.pressure_Pa) p = std::max(p, x);
+  return p;
+}
+
+SphEnergy SphSystem::energy() const {
+  SphEnergy e;
+  const Tait& eos = settings_.eos;
+  for (std::size_t a = 0; a < fluid_.size(); ++a) {
+    const double m = fluid_.mass_kg[a];
+    e.kinetic_J += 0.5 * m * fluid_.velocity_m_s[a].squaredNorm();
+    e.potential_J -= m * settings_.gravity_m_s2.dot(fluid_.position_m[a]);
+    e.internal_J += m * eos.energy_J_kg(fluid_.density_kg_m3[a]);
+  }
+  e.wall_work_J = wall_work_J_;
+  e.dissipated_J =
+      wall_work_J_ - (e.kinetic_J + e.potential_J + e.internal_J - initial_mechanical_J_);
+  return e;
+}
+
+std::vector<double> SphSystem::sample_pressure_Pa(const std::vector<Vec3>& points_m) const {
+  std::vector<double> out(points_m.size(), 0.0);
+  const std::size_t nf = fluid_.size();
+  with_kernel(settings_.kernel, settings_.h_m(), settings_.dimension, [&](const auto& kernel) {
+    const double support2 = kernel.support() * kernel.support();
+    for (std::size_t i = 0; i < points_m.size(); ++i) {
+      Vec3 p = points_m[i];
+      if (settings_.dimension == 2) p[2] = 0.0;
+      double sum_w = 0.0, sum_p = 0.0;
+      bins_.for_each_near(p, [&](Index j) {
+        if (static_cast<std::size_t>(j) >= nf) return;
+        Vec3 q = fluid_.position_m[j];
+        if (settings_.dimension == 2) q[2] = 0.0;
+        const double r2 = bins_.separation(p, q).squaredNorm();
+        if (r2 >= support2) return;
+        const double vw = fluid_.mass_kg[j] / fluid_.density_kg_m3[j] * kernel.value(std::sqrt(r2));
+        sum_w += vw;
+        sum_p += vw * fluid_.pressure_Pa[j];
+      });
+      out[i] = sum_w > 0.0 ? sum_p / sum_w : 0.0;
+    }
+  });
+  return out;
+}
+
+SphState SphSystem::state() const {
+  SphState s;
+  s.fluid = fluid_;
+  s.wall_position = walls_.position_m;
+  s.wall_velocity = walls_.velocity_m_s;
+  s.wall_acceleration = walls_.acceleration_m_s2;
+  s.wall_no_slip = walls_.no_slip_velocity_m_s;
+  s.wall_force = walls_.force_N;
+  s.wall_pressure = walls_.pressure_Pa;
+  s.wall_density = walls_.density_kg_m3;
+  s.ff_start = ff_start_;
+  s.ff = ff_;
+  s.fw_start = fw_start_;
+  s.fw = fw_;
+  s.wf_start = wf_start_;
+  s.wf = wf_;
+  s.fluid_at_build = fluid_at_build_;
+  s.wall_at_build = wall_at_build_;
+  s.shift = shift_;
+  s.steps = steps_;
+  s.rebuilds = rebuilds_;
+  s.wall_work_J = wall_work_J_;
+  s.wall_power_W = wall_power_W_;
+  s.initial_mechanical_J = initial_mechanical_J_;
+  return s;
+}
+
+void SphSystem::restore(SphState s) {
+  const std::size_t nf = fluid_.size(), nw = walls_.size();
+  if (s.fluid.size() != nf || s.wall_position.size() != nw || s.ff_start.size() != nf + 1 ||
+      s.fw_start.size() != nf + 1 || s.wf_start.size() != nw + 1 || s.shift.size() != nf ||
+      s.fluid_at_build.size() != nf || s.wall_at_build.size() != nw)
+    throw Error(fmt::format("checkpoint does not fit this scenario: it holds {} pulp and {} "
+                            "boundary particles, the scenario builds {} and {}",
+                            s.fluid.size(), s.wall_position.size(), nf, nw));
+  fluid_ = std::move(s.fluid);
+  walls_.position_m = std::move(s.wall_position);
+  walls_.velocity_m_s = std::move(s.wall_velocity);
+  walls_.acceleration_m_s2 = std::move(s.wall_acceleration);
+  walls_.no_slip_velocity_m_s = std::move(s.wall_no_slip);
+  walls_.force_N = std::move(s.wall_force);
+  walls_.pressure_Pa = std::move(s.wall_pressure);
+  walls_.density_kg_m3 = std::move(s.wall_density);
+  ff_start_ = std::move(s.ff_start);
+  ff_ = std::move(s.ff);
+  fw_start_ = std::move(s.fw_start);
+  fw_ = std::move(s.fw);
+  wf_start_ = std::move(s.wf_start);
+  wf_ = std::move(s.wf);
+  fluid_at_build_ = std::move(s.fluid_at_build);
+  wall_at_build_ = std::move(s.wall_at_build);
+  shift_ = std::move(s.shift);
+  steps_ = s.steps;
+  rebuilds_ = s.rebuilds;
+  wall_work_J_ = s.wall_work_J;
+  wall_power_W_ = s.wall_power_W;
+  initial_mechanical_J_ = s.initial_mechanical_J;
+  // The bins serve probes and the next rebuild; bin the restored positions as they were built.
+  bins_.build(fluid_at_build_, wall_at_build_);
+  book_loads();
+}
+
+}  // namespace millsim::sph

@@ -1,0 +1,115 @@
+// The SPH pulp: weakly compressible SPH (continuity equation with δ-SPH density diffusion, Tait
+// equation of state, laminar plus artificial viscosity, optional particle shifting) advanced by a
+// kick-drift-kick integrator (velocity Verlet, density advanced like a position), with walls given as triangle Surfaces carried into
+// the fluid by attached boundary particles (Adami, Hu & Adams 2012). Each fluid and boundary
+// particle gathers its own neighbours in a fixed order, so results do not depend on the number
+// of threads. The fluid's force on every surface node is returned for torque and couplings.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "millsim/geometry/surface.hpp"
+#include "millsim/sph/neighbours.hpp"
+#include "millsim/sph/particles.hpp"
+#include "millsim/sph/settings.hpp"
+
+namespace millsim::sph {
+
+// Force and moment about the z axis of the fluid on one surface, last evaluation.
+struct SurfaceLoad {
+  Vec3 force_N = Vec3::Zero();
+  double torque_z_Nm = 0.0;
+};
+
+struct SphEnergy {
+  double kinetic_J = 0.0;
+  double potential_J = 0.0;  // −Σ m g·x
+  double internal_J = 0.0;   // compression energy Σ m e(ρ) of the Tait equation of state
+  double wall_work_J = 0.0;  // work the walls did on the fluid since the start
+  // What the viscous terms and the density diffusion took out: work − Δ(kinetic + potential +
+  // internal) since the start.
+  double dissipated_J = 0.0;
+};
+
+// Everything an SphSystem carries from one step to the next (checkpoints): restoring it into a
+// system built from the same scenario continues the run bit for bit.
+struct SphState {
+  Fluid fluid;
+  std::vector<Vec3> wall_position, wall_velocity, wall_acceleration, wall_no_slip, wall_force;
+  std::vector<double> wall_pressure, wall_density;
+  std::vector<Index> ff_start, ff, fw_start, fw, wf_start, wf;
+  std::vector<Vec3> fluid_at_build, wall_at_build;
+  std::vector<Vec3> shift;
+  long long steps = 0, rebuilds = 0;
+  double wall_work_J = 0.0, wall_power_W = 0.0, initial_mechanical_J = 0.0;
+};
+
+class SphSystem {
+ public:
+  // surfaces: the walls the boundary particles are attached to, in the order of their surface
+  // index; the owner keeps their nodes and velocities current before every step.
+  SphSystem(Fluid fluid, WallParticles walls, std::vector<const geometry::Surface*> surfaces,
+            SphSettings settings);
+
+  void initialise();         // wall kinematics, neighbour lists and the first evaluation
+  void step(double dt_s);    // one kick-drift-kick step
+
+  // The largest stable step for flow speeds up to v_expected: the minimum of the acoustic,
+  // viscous and (gravity) force limits.
+  double stable_dt_s(double v_expected_m_s) const;
+
+  const Fluid& fluid() const { return fluid_; }
+  Fluid& mutable_fluid() { return fluid_; }  // set-up and tests; call initialise() after
+  const WallParticles& walls() const { return walls_; }
+  const SphSettings& settings() const { return settings_; }
+  long long steps() const { return steps_; }
+  long long neighbour_rebuilds() const { return rebuilds_; }
+  std::size_t neighbour_pairs() const { return ff_.size() + fw_.size(); }
+
+  // Load of the fluid on each surface, and on each of its nodes (the boundary particles' forces
+  // spread by their barycentric weights), last evaluation.
+  const std::vector<SurfaceLoad>& surface_loads() const { return loads_; }
+  const std::vector<std::vector<Vec3>>& node_forces_N() const { return node_forces_; }
+  double total_mass_kg() const;
+  Vec3 total_momentum() const;  // Σ m v of the fluid
+  double max_speed_m_s() const;
+  double max_pressure_Pa() const;
+  SphEnergy energy() const;
+
+  // Pressure at points (Shepard interpolation of the fluid's pressure, 0 where no fluid is
+  // within the kernel support), current state.
+  std::vector<double> sample_pressure_Pa(const std::vector<Vec3>& points_m) const;
+
+  SphState state() const;
+  void restore(SphState state);  // throws millsim::Error when it does not fit this system
+
+ private:
+  void update_wall_kinematics(double dt_s);
+  bool needs_rebuild() const;
+  void rebuild_neighbours();
+  void density_rates();
+  void forces();
+  template <class K>
+  void density_rates_with(const K& kernel);
+  template <class K>
+  void forces_with(const K& kernel);
+  void book_loads();
+  void check_state(double dt_s) const;
+
+  Fluid fluid_;
+  WallParticles walls_;
+  std::vector<const geometry::Surface*> surfaces_;
+  SphSettings settings_;
+  CellBins bins_;
+  double list_radius_m_ = 0.0;
+  std::vector<Index> ff_start_, ff_, fw_start_, fw_, wf_start_, wf_;
+  std::vector<Vec3> fluid_at_build_, wall_at_build_;
+  std::vector<Vec3> shift_;  // particle shifting displacement of the last evaluation
+  std::vector<SurfaceLoad> loads_;
+  std::vector<std::vector<Vec3>> node_forces_;
+  long long steps_ = 0, rebuilds_ = 0;
+  double wall_work_J_ = 0.0, wall_power_W_ = 0.0, initial_mechanical_J_ = 0.0;
+};
+
+}  // namespace millsim::sph
