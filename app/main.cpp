@@ -73,12 +73,31 @@ void print_info(const millsim::sim::Simulation& sim) {
     for (const auto& p : sim.probes()) fmt::print("{} ", p.name);
     fmt::print("\n");
   }
+  if (sim.has_pulp()) {
+    const auto& ps = sim.pulp().system().settings();
+    fmt::print("pulp                {} particles, {:.4g} kg, {:.4g} L ({:.1f} % of the free {:.4g} L), "
+               "{} boundary particles\n",
+               i.pulp_particles, i.pulp_mass_kg, 1e3 * i.pulp_volume_m3,
+               100.0 * i.pulp_volume_m3 / i.pulp_free_volume_m3, 1e3 * i.pulp_free_volume_m3,
+               i.pulp_wall_particles);
+    fmt::print("pulp model          dp = {:.4g} m, h = {:.4g} m ({}), rho0 = {:.4g} kg/m3, "
+               "mu = {:.3g} Pa s, c0 = {:.4g} m/s\n",
+               i.pulp_dp_m, i.pulp_h_m, millsim::sph::kernel_name(ps.kernel), ps.eos.rho0_kg_m3,
+               ps.viscosity_Pa_s, i.pulp_c0_m_s);
+    fmt::print("pulp time step      {:.3g} s (acoustic, viscous and gravity limits; flow speed "
+               "up to {:.3g} m/s expected)\n",
+               i.pulp_dt_s, sim.pulp().expected_speed_m_s());
+    fmt::print("pulp probes         ");
+    for (const auto& p : sim.pulp().probes()) fmt::print("{} ", p.name);
+    fmt::print("\n");
+  }
   fmt::print("steps               {} to t = {:.3g} s\n", i.steps, s.end_time_s);
   fmt::print(
-      "estimated cost      {:.3g} ball-steps, {:.3g} element-steps, about {:.0f} s on {} "
-      "thread(s)\n",
+      "estimated cost      {:.3g} ball-steps, {:.3g} element-steps, {:.3g} pulp particle-steps, "
+      "about {:.0f} s on {} thread(s)\n",
       static_cast<double>(i.steps) * static_cast<double>(i.balls),
       static_cast<double>(i.steps) * i.fe_substeps * static_cast<double>(i.fe_elements),
+      static_cast<double>(i.steps) * static_cast<double>(i.pulp_particles),
       i.estimated_wall_time_s, threads);
 }
 

@@ -286,6 +286,70 @@ Schema build() {
                    "falls as √K)."));
   }
 
+  // [pulp]
+  s.add(boolean("pulp.enabled", "false",
+                "Fill the mill with pulp (SPH fluid). Runs without balls and with the rigid mill "
+                "for now (the pulp-ball and pulp-lining couplings come with the wet mill)."));
+  s.add(real("pulp.dp_m", "0.0075", "m", 1e-5, 1.0,
+             "SPH particle spacing dp (initial lattice). Cost grows as dp⁻⁴ in 3-D.", true));
+  s.add(real("pulp.fill_fraction", "0.30", "-", 0.0, 1.0,
+             "Pulp volume as a fraction of the mill's free inside volume (drum less lifters). "
+             "Used when `volume_l` is unset.",
+             true));
+  s.add(positive("pulp.volume_l", "", "L", 1e9,
+                 "Pulp volume in litres; overrides `fill_fraction` when given."));
+  s.add(real("pulp.density_kg_m3", "1000", "kg/m³", 100.0, 2e4,
+             "Reference density ρ₀ of the pulp (1000 for water)."));
+  s.add(real("pulp.viscosity_Pa_s", "1.0e-3", "Pa·s", 0.0, 1e4,
+             "Dynamic (laminar) viscosity μ of the pulp (1.0e-3 for water at 20 °C)."));
+  s.add(positive("pulp.speed_of_sound_m_s", "", "m/s", 1e5,
+                 "Numerical speed of sound c₀ of the Tait equation. Unset: 10 × the largest "
+                 "expected flow speed, max(ω R, √(2 g D)) (density errors ~ (v/c₀)² ≤ 1 %). The "
+                 "time step falls as 1/c₀."));
+  s.add(real("pulp.gamma", "7", "-", 1.0, 10.0, "Exponent γ of the Tait equation of state."));
+  s.add(text("pulp.kernel", "\"wendland_c2\"", {"wendland_c2", "cubic_spline"},
+             "Smoothing kernel, both of support 2h."));
+  s.add(real("pulp.h_factor", "1.5", "-", 1.0, 3.0,
+             "Smoothing length h = h_factor × dp (1.5: the lattice gradient error is below "
+             "0.3 %; see docs/theory.md §13)."));
+  s.add(real("pulp.artificial_viscosity", "0.01", "-", 0.0, 1.0,
+             "Monaghan's α of the artificial viscosity, for stability only; the physical "
+             "viscosity is `viscosity_Pa_s`."));
+  s.add(text("pulp.density_diffusion", "\"fourtakas\"", {"fourtakas", "molteni", "none"},
+             "δ-SPH density diffusion: Fourtakas et al. (2019, hydrostatic part removed), "
+             "Molteni & Colagrossi (2009), or none."));
+  s.add(real("pulp.delta", "0.1", "-", 0.0, 1.0, "Coefficient δ of the density diffusion."));
+  s.add(boolean("pulp.shifting", "false",
+                "Particle shifting (Skillen et al. 2013), off at the free surface."));
+  s.add(real("pulp.shifting_coefficient", "2.0", "-", 0.0, 100.0,
+             "A in the shifting distance δr = −A h |v| Δt ∇C."));
+  s.add(real("pulp.courant", "0.25", "-", 0.01, 1.0,
+             "Acoustic Courant number: Δt = courant × h / (c₀ + v_max), also limited by the "
+             "viscous (0.125 h² ρ₀/μ) and gravity (0.25 √(h/g)) limits."));
+  s.add(real("pulp.max_density_variation", "0.1", "-", 1e-4, 1.0,
+             "The run stops when a particle's density is further than this fraction from ρ₀."));
+  s.add(boolean("pulp.no_slip", "true",
+                "No-slip walls for the viscous stress (Adami et al. 2012); false: free slip."));
+  {
+    KeySpec k = real("pulp.probe_points_m", "[]", "m", -1e3, 1e3,
+                     "Pressure probes fixed to the mill: a flat list x, y, z, … in the mill frame "
+                     "at t = 0, named pm0, pm1, …. A probe `bottom` is always placed at the lowest "
+                     "point of the shell half way along (lab frame), one spacing above it.");
+    k.type = KeyType::real_list;
+    s.add(k);
+  }
+  {
+    KeySpec k = real("pulp.probe_points_lab_m", "[]", "m", -1e3, 1e3,
+                     "Pressure probes fixed in the lab frame: a flat list x, y, z, …, named pl0, "
+                     "pl1, ….");
+    k.type = KeyType::real_list;
+    s.add(k);
+  }
+  s.add(real("pulp.probe_interval_s", "0.01", "s", 0.0, 10.0,
+             "Interval between rows of probes.csv (Shepard-interpolated pressure at the "
+             "probes; 100 Hz, the experiment's sampling rate). 0: every step.",
+             false));
+
   // [contact]
   s.add(
       text("contact.normal_law", "\"hertz\"", {"hertz", "linear"},

@@ -270,6 +270,46 @@ void members(A& a, S& r) {
   a.field("contact_torque_integral_Nms", r.contact_torque_integral_Nms);
   a.field("coupled_torque_window_s", r.coupled_torque_window_s);
   a.field("probe_deflection_max_m", r.probe_deflection_max_m);
+  a.field("pulp_potential0_J", r.pulp_potential0_J);
+  a.field("pulp_pressure_max_Pa", r.pulp_pressure_max_Pa);
+}
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, sph::Fluid>
+void members(A& a, S& f) {
+  a.field("position_m", f.position_m);
+  a.field("velocity_m_s", f.velocity_m_s);
+  a.field("acceleration_m_s2", f.acceleration_m_s2);
+  a.field("density_kg_m3", f.density_kg_m3);
+  a.field("density_rate", f.density_rate);
+  a.field("mass_kg", f.mass_kg);
+  a.field("pressure_Pa", f.pressure_Pa);
+  a.field("id", f.id);
+}
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, sph::SphState>
+void members(A& a, S& s) {
+  a.field("fluid", s.fluid);
+  a.field("wall_position", s.wall_position);
+  a.field("wall_velocity", s.wall_velocity);
+  a.field("wall_acceleration", s.wall_acceleration);
+  a.field("wall_no_slip", s.wall_no_slip);
+  a.field("wall_force", s.wall_force);
+  a.field("wall_pressure", s.wall_pressure);
+  a.field("wall_density", s.wall_density);
+  a.field("ff_start", s.ff_start);
+  a.field("ff", s.ff);
+  a.field("fw_start", s.fw_start);
+  a.field("fw", s.fw);
+  a.field("wf_start", s.wf_start);
+  a.field("wf", s.wf);
+  a.field("fluid_at_build", s.fluid_at_build);
+  a.field("wall_at_build", s.wall_at_build);
+  a.field("shift", s.shift);
+  a.field("steps", s.steps);
+  a.field("rebuilds", s.rebuilds);
+  a.field("wall_work_J", s.wall_work_J);
+  a.field("wall_power_W", s.wall_power_W);
+  a.field("initial_mechanical_J", s.initial_mechanical_J);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, coupling::DemFemSlot>
@@ -344,6 +384,8 @@ void members(A& a, S& c) {
   if (c.has_structure) a.field("structure", c.structure);
   a.field("has_contact", c.has_contact);
   if (c.has_contact) a.field("contact", c.contact);
+  a.field("has_pulp", c.has_pulp);
+  if (c.has_pulp) a.field("pulp", c.pulp);
   a.field("impacts", c.impacts);
   a.field("torque_meter", c.torque);
   a.field("shape_occupancy", c.shape_occupancy);

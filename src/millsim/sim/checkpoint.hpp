@@ -21,12 +21,14 @@
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/io/vtk.hpp"
+#include "millsim/sph/system.hpp"
 
 namespace millsim::sim {
 
 // 2: the FE structure, the probes file and their schedules.
 // 3: the DEM-FEM contacts, the collision energy histogram, impact energies of wall contacts.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
+// 4: the pulp (SPH fluid, boundary particles, neighbour lists) and its probes.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 
@@ -59,6 +61,8 @@ struct RunState {
   double structure_torque_integral_Nms = 0.0, contact_torque_integral_Nms = 0.0;
   double coupled_torque_window_s = 0.0;
   std::vector<double> probe_deflection_max_m;  // per probe, in the averaging window
+  double pulp_potential0_J = 0.0;    // the pulp's potential energy at the start
+  double pulp_pressure_max_Pa = 0.0;  // largest particle pressure at the probe times
 };
 
 struct Checkpoint {
@@ -72,6 +76,8 @@ struct Checkpoint {
   fem::FeState structure;
   bool has_contact = false;
   coupling::DemFemState contact;
+  bool has_pulp = false;
+  sph::SphState pulp;
   analysis::ImpactHistogram::State impacts;
   analysis::TorqueMeterState torque;
   std::vector<double> shape_occupancy;

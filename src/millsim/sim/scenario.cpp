@@ -52,6 +52,48 @@ fem::Material fe_material(const config::Config& c, const std::string& section) {
   return m;
 }
 
+std::vector<Vec3> point_list(const config::Config& c, const std::string& key) {
+  const std::vector<double> p = c.reals(key);
+  if (p.size() % 3 != 0)
+    throw InputError(key, c.text_of(key), "a flat list of x, y, z triples (length a multiple of 3)");
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i + 2 < p.size(); i += 3) out.emplace_back(p[i], p[i + 1], p[i + 2]);
+  return out;
+}
+
+PulpSpec pulp(const config::Config& c) {
+  PulpSpec p;
+  p.enabled = c.boolean("pulp.enabled");
+  p.fill_fraction = c.real("pulp.fill_fraction");
+  if (c.is_set("pulp.volume_l")) p.volume_m3 = 1e-3 * c.real("pulp.volume_l");
+  if (c.is_set("pulp.speed_of_sound_m_s")) p.speed_of_sound_m_s = c.real("pulp.speed_of_sound_m_s");
+  sph::SphSettings& st = p.settings;
+  st.dimension = 3;
+  st.dp_m = c.real("pulp.dp_m");
+  st.h_factor = c.real("pulp.h_factor");
+  st.kernel = c.string("pulp.kernel") == "cubic_spline" ? sph::KernelType::cubic_spline
+                                                        : sph::KernelType::wendland_c2;
+  st.eos.rho0_kg_m3 = c.real("pulp.density_kg_m3");
+  st.eos.gamma = c.real("pulp.gamma");
+  st.viscosity_Pa_s = c.real("pulp.viscosity_Pa_s");
+  st.alpha = c.real("pulp.artificial_viscosity");
+  const std::string diffusion = c.string("pulp.density_diffusion");
+  st.diffusion = diffusion == "none"      ? sph::DensityDiffusion::none
+                 : diffusion == "molteni" ? sph::DensityDiffusion::molteni
+                                          : sph::DensityDiffusion::fourtakas;
+  st.delta = c.real("pulp.delta");
+  st.shifting = c.boolean("pulp.shifting");
+  st.shifting_coefficient = c.real("pulp.shifting_coefficient");
+  st.courant = c.real("pulp.courant");
+  st.max_density_variation = c.real("pulp.max_density_variation");
+  st.no_slip = c.boolean("pulp.no_slip");
+  st.gravity_m_s2 = Vec3(0.0, -kStandardGravity_m_s2, 0.0);
+  p.probe_interval_s = c.real("pulp.probe_interval_s");
+  p.probe_points_mill_m = point_list(c, "pulp.probe_points_m");
+  p.probe_points_lab_m = point_list(c, "pulp.probe_points_lab_m");
+  return p;
+}
+
 StructureSpec structure(const config::Config& c) {
   StructureSpec st;
   st.fe = c.string("structure.model") == "fe";
@@ -154,10 +196,24 @@ Scenario build_scenario(const config::Config& c) {
     throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
                      "empty with structure.model = \"fe\": the FE structure is the liner; give "
                      "its mesh in structure.mesh_file");
-  if (!s.structure.fe && !s.charge_enabled)
+  s.pulp = pulp(c);
+  if (!s.structure.fe && !s.charge_enabled && !s.pulp.enabled)
     throw InputError("charge.enabled", "false",
                      "true for a rigid mill (structure.model = \"rigid\"): a run without balls "
-                     "needs the FE structure, structure.model = \"fe\"");
+                     "needs the FE structure (structure.model = \"fe\") or the pulp "
+                     "(pulp.enabled = true)");
+  if (s.pulp.enabled && s.charge_enabled)
+    throw InputError("charge.enabled", "true",
+                     "false with pulp.enabled = true: the pulp-ball coupling (SPH-DEM) is not "
+                     "part of this version; run the pulp alone (charge.enabled = false)");
+  if (s.pulp.enabled && s.structure.fe)
+    throw InputError("structure.model", "\"fe\"",
+                     "\"rigid\" with pulp.enabled = true: the pulp-lining coupling (SPH-FEM) "
+                     "is not part of this version");
+  if (s.pulp.enabled && !s.liner_stl.empty())
+    throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
+                     "empty with pulp.enabled = true: the pulp's walls are built from the "
+                     "parametric drum");
   s.ball_material = material(c, "balls");
   s.liner_material = material(c, "mill.material");
 

@@ -13,6 +13,7 @@
 #include "millsim/fem/lining_mesh.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/geometry/mill_geometry.hpp"
+#include "millsim/sph/settings.hpp"
 
 namespace millsim::sim {
 
@@ -66,6 +67,17 @@ struct StructureSpec {
   std::vector<Vec3> probe_points_m;  // user probes p0, p1, ... (mill frame at t = 0)
 };
 
+// The pulp as an SPH fluid (pulp.enabled).
+struct PulpSpec {
+  bool enabled = false;
+  double fill_fraction = 0.3;  // of the free inside volume, when volume_m3 is 0
+  double volume_m3 = 0.0;
+  std::optional<double> speed_of_sound_m_s;  // unset: 10 × the expected flow speed
+  sph::SphSettings settings;                 // dp, kernel, EOS (c₀ filled in by Simulation)
+  double probe_interval_s = 0.01;
+  std::vector<Vec3> probe_points_mill_m, probe_points_lab_m;
+};
+
 struct Scenario {
   std::string name;              // file stem
   std::filesystem::path source;  // the scenario file
@@ -83,6 +95,7 @@ struct Scenario {
   ChargeSpec charge;
   DriveSpec drive;
   StructureSpec structure;
+  PulpSpec pulp;
 
   dem::NormalLaw normal_law = dem::NormalLaw::hertz;
   dem::RollingLaw rolling_law = dem::RollingLaw::epsd;

@@ -93,6 +93,34 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   if (s.charge_enabled) build_dem();
   if (s.structure.fe) build_structure();
   if (dem_ && fe_) build_coupling();
+  if (s.pulp.enabled) build_pulp();
+}
+
+void Simulation::build_pulp() {
+  const Scenario& s = scenario_;
+  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s);
+  const sph::SphSystem& sys = pulp_->system();
+  info_.pulp_particles = sys.fluid().size();
+  info_.pulp_wall_particles = sys.walls().size();
+  info_.pulp_mass_kg = sys.total_mass_kg();
+  info_.pulp_volume_m3 = static_cast<double>(info_.pulp_particles) * sys.settings().particle_volume();
+  info_.pulp_free_volume_m3 = pulp_->free_volume_m3();
+  info_.pulp_dp_m = sys.settings().dp_m;
+  info_.pulp_c0_m_s = sys.settings().eos.c0_m_s;
+  info_.pulp_h_m = sys.settings().h_m();
+  info_.pulp_dt_s = pulp_->dt_s();
+  // The pulp alone (no balls, rigid mill): its step is the run's.
+  info_.dt_s = pulp_->dt_s();
+  info_.steps = static_cast<long long>(std::ceil(s.end_time_s / info_.dt_s - 1e-9));
+  if (info_.steps > s.max_steps)
+    throw InputError("run.end_time_s", fmt::format("{}", s.end_time_s),
+                     fmt::format("a run of at most run.max_steps = {} steps: it needs {} pulp "
+                                 "steps of {:.3g} s",
+                                 s.max_steps, info_.steps, info_.dt_s));
+  info_.estimated_wall_time_s = static_cast<double>(info_.steps) *
+                                static_cast<double>(info_.pulp_particles) *
+                                kEstimatedSecondsPerPulpParticleStep /
+                                std::max(1, thread_count());
 }
 
 namespace {
@@ -330,6 +358,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   dem::DemSystem* dem = dem_.get();                   // null without balls
   fem::FeSystem* fe = fe_.get();                      // null for a rigid mill
   coupling::DemFemContact* contact = contact_.get();  // balls on the FE structure
+  PulpModel* pulp = pulp_.get();                      // the pulp in the rigid mill
   std::optional<DemFemStepper> stepper;
   if (contact) stepper.emplace(*dem, *fe, *contact, drive_, fe_substeps_);
   const fs::path out = options.out_dir;
@@ -386,6 +415,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     rs = std::move(c.run);
     if (dem) dem->restore(std::move(c.dem));
     if (fe) fe->restore(std::move(c.structure));
+    if ((pulp != nullptr) != c.has_pulp)
+      throw Error(fmt::format("the checkpoint {} pulp, the scenario {}",
+                              c.has_pulp ? "has" : "has no", pulp ? "has" : "has none"));
+    if (pulp) pulp->mutable_system().restore(std::move(c.pulp));
     if (contact != nullptr) {
       if (!c.has_contact)
         throw Error("the checkpoint has no DEM-FEM contact state for this coupled scenario");
@@ -416,7 +449,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   if (contact)
     for (const char* c : {"coupling_exchange_J", "total_balance_residual_J"})
       energy_columns.emplace_back(c);
+  if (pulp)
+    for (const char* c : {"pulp_kinetic_J", "pulp_potential_J", "pulp_internal_J",
+                          "pulp_wall_work_J", "pulp_dissipated_J"})
+      energy_columns.emplace_back(c);
   std::vector<std::string> probe_columns = {"time_s"};
+  if (pulp)
+    for (const PulpProbe& p : pulp->probes()) probe_columns.push_back(p.name + "_pressure_Pa");
   for (const Probe& p : probes_)
     for (const char* q :
          {"von_mises_Pa", "strain_eq", "acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2", "deflection_m"})
@@ -437,7 +476,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   }
   auto energy_csv = open_csv("energy.csv", energy_columns, rs.energy_csv);
   std::unique_ptr<io::CsvWriter> probes_csv;
-  if (fe && !probes_.empty()) probes_csv = open_csv("probes.csv", probe_columns, rs.probes_csv);
+  if ((fe && !probes_.empty()) || pulp)
+    probes_csv = open_csv("probes.csv", probe_columns, rs.probes_csv);
   io::PvdSeries series(out / "series.pvd", rs.series);
   if (resuming) series.write();  // forget frames written after the checkpoint
 
@@ -503,6 +543,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     }
     if (contact)
       row.insert(row.end(), {exchange_J(), residual(rs.e0, e) + fe_residual() - exchange_J()});
+    if (pulp) {
+      const sph::SphEnergy pe = pulp->system().energy();
+      row.insert(row.end(), {pe.kinetic_J, pe.potential_J - rs.pulp_potential0_J, pe.internal_J,
+                             pe.wall_work_J, pe.dissipated_J});
+    }
     energy_csv->write_row(row);
   };
   // One probes.csv row: von Mises stress and equivalent strain of the probe's element, and its
@@ -529,6 +574,42 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                              a.z(), deflection});
     }
     probes_csv->write_row(row);
+  };
+  // One probes.csv row of the pulp: pressure at each probe (mill-frame probes turned with the
+  // mill), and the largest particle pressure since the start for the summary.
+  auto write_pulp_probes = [&](double t, double angle) {
+    std::vector<double> row = {t};
+    for (double p : pulp->probe_pressures_Pa(angle)) row.push_back(p);
+    probes_csv->write_row(row);
+    rs.pulp_pressure_max_Pa = std::max(rs.pulp_pressure_max_Pa, pulp->system().max_pressure_Pa());
+  };
+  auto write_pulp = [&] {
+    const sph::Fluid& f = pulp->system().fluid();
+    std::vector<double> id(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) id[i] = static_cast<double>(f.id[i]);
+    const std::string name = fmt::format("vtk/pulp_{:06}.vtp", rs.frame);
+    io::write_vtp_points(out / name, f.position_m,
+                         {{"pressure_Pa", f.pressure_Pa}, {"density_kg_m3", f.density_kg_m3},
+                          {"id", id}},
+                         {{"velocity_m_s", f.velocity_m_s}});
+    // The walls the pulp sees, in the lab frame.
+    std::vector<Vec3> nodes;
+    std::vector<geometry::Triangle> tris;
+    std::vector<double> part, node_force;
+    for (std::size_t w = 0; w < pulp->surfaces().size(); ++w) {
+      const auto& surf = pulp->surfaces()[w];
+      const Index base = static_cast<Index>(nodes.size());
+      for (std::size_t n = 0; n < surf.nodes_m.size(); ++n) {
+        nodes.push_back(surf.nodes_m[n]);
+        part.push_back(static_cast<double>(w));
+        node_force.push_back(pulp->system().node_forces_N()[w][n].norm());
+      }
+      for (const auto& t3 : surf.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
+    }
+    const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", rs.frame);
+    io::write_vtp_surface(out / mill_name, nodes, tris,
+                          {{"surface_id", part}, {"pulp_node_force_N", node_force}});
+    return std::make_pair(name, mill_name);
   };
   auto write_structure = [&](double angle) {
     const fem::Mesh& m = fe->mesh();
@@ -575,6 +656,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
   auto write_frame = [&](double t) {
     if (fe) series.add(t, write_structure(drive_.angle_at(t)), "structure");
+    if (pulp) {
+      const auto [pulp_name, mill_name] = write_pulp();
+      series.add(t, pulp_name, "pulp");
+      series.add(t, mill_name, "mill");
+    }
     if (!dem) {
       ++rs.frame;
       return;
@@ -631,6 +717,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (fe) c.structure = fe->state();
     c.has_contact = contact != nullptr;
     if (contact) c.contact = contact->state();
+    c.has_pulp = pulp != nullptr;
+    if (pulp) c.pulp = pulp->system().state();
     c.impacts = impacts.state();
     c.torque = meter.state();
     c.shape_occupancy = shape.occupancy();
@@ -650,6 +738,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     } else if (dem) {
       dem->set_wall_motion(0.0, 0.0);
       dem->initialise();
+    }
+    if (pulp) {
+      pulp->initialise(0.0, 0.0);
+      rs.pulp_potential0_J = pulp->system().energy().potential_J;
+      rs.next_probe_s = 0.0;
     }
     meter.start(0.0, 0.0);
     rs.e0 = dem_energy();
@@ -693,7 +786,16 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       stepper->step(t - dt, on_substep);
     else if (dem)
       dem->step(angle, drive_.omega_at(t));
+    else if (pulp)
+      pulp->step(dt, angle, drive_.omega_at(t));
     double torque = dem ? dem->drive_torque_Nm() : 0.0;
+    if (pulp) {
+      torque += pulp->drive_torque_Nm();
+      if (probes_csv && t >= rs.next_probe_s - 1e-12) {
+        write_pulp_probes(t, angle);
+        rs.next_probe_s += s.pulp.probe_interval_s > 0 ? s.pulp.probe_interval_s : dt;
+      }
+    }
     if (stepper) {
       torque += stepper->structure_drive_torque_Nm();
       if (t > s.torque.settling_time_s) {
@@ -957,6 +1059,33 @@ nlohmann::json Simulation::run(const RunOptions& options) {
            {"deflection_max_m",
             k < rs.probe_deflection_max_m.size() ? rs.probe_deflection_max_m[k] : 0.0}});
     }
+  }
+  if (pulp) {
+    const sph::SphSystem& sys = pulp->system();
+    j["pulp_particles"] = info_.pulp_particles;
+    j["pulp_wall_particles"] = info_.pulp_wall_particles;
+    j["pulp_mass_kg"] = sys.total_mass_kg();
+    j["pulp_volume_l"] = 1e3 * info_.pulp_volume_m3;
+    j["pulp_pressure_max_Pa"] = rs.pulp_pressure_max_Pa;
+    j["pulp_dp_m"] = info_.pulp_dp_m;
+    j["pulp_dt_s"] = info_.pulp_dt_s;
+    j["pulp_speed_of_sound_m_s"] = info_.pulp_c0_m_s;
+    j["pulp_leaked"] = pulp->leaked();
+    j["pulp_max_speed_m_s"] = sys.max_speed_m_s();
+    j["pulp_particle_steps_per_s"] = static_cast<double>(step - first_step) *
+                                     static_cast<double>(info_.pulp_particles) /
+                                     std::max(elapsed_s(), 1e-9);
+    const sph::SphEnergy pe = sys.energy();
+    j["pulp_energy_J"] = {{"kinetic", pe.kinetic_J},
+                          {"potential_change", pe.potential_J - rs.pulp_potential0_J},
+                          {"internal", pe.internal_J},
+                          {"wall_work", pe.wall_work_J},
+                          {"dissipated", pe.dissipated_J}};
+    j["pulp_probes"] = nlohmann::json::array();
+    for (const PulpProbe& p : pulp->probes())
+      j["pulp_probes"].push_back({{"name", p.name},
+                                  {"point_m", {p.point_m.x(), p.point_m.y(), p.point_m.z()}},
+                                  {"frame", p.mill_frame ? "mill" : "lab"}});
   }
   io::write_json_atomic(out / "summary.json", j);
   return j;

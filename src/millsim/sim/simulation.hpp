@@ -14,6 +14,7 @@
 #include "millsim/fem/system.hpp"
 #include "millsim/sim/checkpoint.hpp"
 #include "millsim/sim/drive.hpp"
+#include "millsim/sim/pulp.hpp"
 #include "millsim/sim/scenario.hpp"
 
 namespace millsim::sim {
@@ -39,6 +40,10 @@ struct BuildInfo {
   int fe_substeps = 0;   // structure steps per run step
   bool coupled = false;  // balls on the FE structure (DEM–FEM coupling)
   bool lockstep = false;
+  // The pulp (pulp.enabled); zero otherwise.
+  std::size_t pulp_particles = 0, pulp_wall_particles = 0;
+  double pulp_mass_kg = 0.0, pulp_volume_m3 = 0.0, pulp_free_volume_m3 = 0.0;
+  double pulp_dp_m = 0.0, pulp_dt_s = 0.0, pulp_c0_m_s = 0.0, pulp_h_m = 0.0;
 };
 
 // A structure probe: the element (stress, strain) and node (acceleration) nearest its point.
@@ -70,6 +75,8 @@ class Simulation {
   bool coupled() const { return contact_ != nullptr; }
   const std::vector<Probe>& probes() const { return probes_; }
   const DriveProfile& drive() const { return drive_; }
+  bool has_pulp() const { return pulp_ != nullptr; }
+  const PulpModel& pulp() const { return *pulp_; }
 
   // Makes the next run() continue from a checkpoint of this scenario instead of starting at t = 0.
   // The output files in the run folder are continued from where the checkpoint left them.
@@ -87,6 +94,7 @@ class Simulation {
   void build_dem();
   void build_structure();
   void build_coupling();
+  void build_pulp();
 
   std::unique_ptr<dem::DemSystem> dem_;
   std::unique_ptr<fem::FeSystem> fe_;
@@ -94,12 +102,16 @@ class Simulation {
   std::vector<dem::PairLaw> fe_laws_;                 // ball-lining, ball-lifter (when coupled)
   int fe_substeps_ = 0;
   std::vector<Probe> probes_;
+  std::unique_ptr<PulpModel> pulp_;  // the pulp in the rigid mill
   std::optional<Checkpoint> resume_;
 };
 
 // Measured cost of one ball-step on one core of the reference machine, used for estimates.
 inline constexpr double kEstimatedSecondsPerBallStep =
     3.2e-7;  // dry SALA mill, docs/performance.md
+// Measured cost of one pulp particle-step on one core, boundary particles included in the
+// particle's share (water-only.toml, docs/performance.md sec. 5).
+inline constexpr double kEstimatedSecondsPerPulpParticleStep = 2.0e-6;
 // Measured cost of one element-step of the one-point hexahedron (SALA lining, docs/performance.md).
 inline constexpr double kEstimatedSecondsPerElementStep = 4.5e-7;
 // Measured cost of the DEM-FEM contact per ball-step (dry-elastic.toml, docs/performance.md sec. 4).

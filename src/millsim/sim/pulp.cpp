@@ -1,0 +1,147 @@
+#include "millsim/sim/pulp.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/dem/system.hpp"
+#include "millsim/sph/lattice.hpp"
+
+namespace millsim::sim {
+
+namespace {
+
+// c₀ = 10 v_max keeps the density variation of the weakly compressible fluid near
+// (v/c₀)² = 1 % (Monaghan 1994, §3).
+constexpr double kSoundSpeedFactor = 10.0;
+
+}  // namespace
+
+PulpModel::PulpModel(const Scenario& s, double omega_rad_s) {
+  geometry::DrumSpec spec = s.drum;
+  geometry::MillMeshes m;
+  try {
+    m = geometry::build_drum(spec);
+  } catch (const InputError& e) {
+    std::string key = e.key() == "max_facet_angle_deg" ? "facet_angle_deg" : e.key();
+    throw InputError("mill." + key, e.value(), e.expected());
+  }
+  if (m.end_walls.triangles.empty())
+    throw InputError("mill.end_walls", "false",
+                     "true with pulp.enabled = true: the pulp needs a closed drum");
+  m.shell.name = "shell";
+  m.end_walls.name = "end_walls";
+  body_.push_back(m.shell);
+  if (!m.lifters.triangles.empty()) {
+    m.lifters.name = "lifters";
+    body_.push_back(m.lifters);
+  }
+  body_.push_back(m.end_walls);
+  for (const auto& b : body_) {
+    geometry::Surface surf;
+    surf.name = b.name;
+    surf.nodes_m = b.nodes_m;
+    surf.triangles = b.triangles;
+    surf.velocities_m_s.assign(b.nodes_m.size(), Vec3::Zero());
+    surf.clear_forces();
+    surfaces_.push_back(std::move(surf));
+  }
+  radius_m_ = s.mill_radius_m();
+  length_m_ = s.drum.length_m;
+
+  const PulpSpec& p = s.pulp;
+  sph::SphSettings st = p.settings;
+  const double g = st.gravity_m_s2.norm();
+  v_expected_m_s_ = std::max(std::abs(omega_rad_s) * radius_m_, std::sqrt(2.0 * g * 2.0 * radius_m_));
+  st.eos.c0_m_s = p.speed_of_sound_m_s ? *p.speed_of_sound_m_s : kSoundSpeedFactor * v_expected_m_s_;
+  const double dp = st.dp_m;
+  if (dp > 0.1 * radius_m_)
+    throw InputError("pulp.dp_m", fmt::format("{}", dp),
+                     fmt::format("at most a tenth of the mill radius ({:.4g} m) to resolve the "
+                                 "pulp",
+                                 0.1 * radius_m_));
+
+  sph::LatticeSpec ls;
+  ls.dp_m = dp;
+  ls.dimension = 3;
+  ls.wall_depth_m = st.support_m();
+  ls.seed_m = Vec3(0.0, 0.0, 0.5 * length_m_);
+  std::vector<const geometry::Surface*> ptrs;
+  for (const auto& surf : surfaces_) ptrs.push_back(&surf);
+  sph::Lattice lattice = sph::build_lattice(ptrs, ls);
+  free_volume_m3_ = static_cast<double>(lattice.fluid_points_m.size()) * lattice.cell_volume;
+  const double volume = p.volume_m3 > 0.0 ? p.volume_m3 : p.fill_fraction * free_volume_m3_;
+  if (volume > free_volume_m3_)
+    throw InputError(p.volume_m3 > 0.0 ? "pulp.volume_l" : "pulp.fill_fraction",
+                     fmt::format("{}", p.volume_m3 > 0.0 ? 1e3 * p.volume_m3 : p.fill_fraction),
+                     fmt::format("a pulp volume the mill holds: {:.4g} L at dp = {} m",
+                                 1e3 * free_volume_m3_, dp));
+  std::vector<Vec3> points;
+  try {
+    points = sph::fill_to_volume(lattice.fluid_points_m, lattice.cell_volume, volume,
+                                 st.gravity_m_s2);
+  } catch (const Error& e) {
+    throw InputError("pulp.dp_m", fmt::format("{}", dp),
+                     std::string("a spacing that resolves the pulp volume (") + e.what() + ")");
+  }
+  const double margin = ls.wall_depth_m + 2.0 * dp;
+  st.domain_lower_m = Vec3(-radius_m_ - margin, -radius_m_ - margin, -margin);
+  st.domain_upper_m = Vec3(radius_m_ + margin, radius_m_ + margin, length_m_ + margin);
+  sph_ = std::make_unique<sph::SphSystem>(
+      sph::fluid_at_rest(points, lattice.cell_volume, st.eos, st.gravity_m_s2, dp),
+      std::move(lattice.walls), ptrs, st);
+  dt_s_ = sph_->stable_dt_s(v_expected_m_s_);
+
+  // Probes: the bottom of the shell half way along (lab frame), then the user's.
+  probes_.push_back({"bottom", Vec3(0.0, -radius_m_ + dp, 0.5 * length_m_), false});
+  for (std::size_t i = 0; i < p.probe_points_mill_m.size(); ++i)
+    probes_.push_back({fmt::format("pm{}", i), p.probe_points_mill_m[i], true});
+  for (std::size_t i = 0; i < p.probe_points_lab_m.size(); ++i)
+    probes_.push_back({fmt::format("pl{}", i), p.probe_points_lab_m[i], false});
+}
+
+void PulpModel::move_walls(double angle_rad, double omega_rad_s) {
+  const Mat3 rot = dem::rotation_z(angle_rad);
+  for (std::size_t k = 0; k < body_.size(); ++k) {
+    auto& surf = surfaces_[k];
+    const auto& nodes = body_[k].nodes_m;
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      const Vec3 x = rot * nodes[n];
+      surf.nodes_m[n] = x;
+      surf.velocities_m_s[n] = Vec3(-omega_rad_s * x[1], omega_rad_s * x[0], 0.0);
+    }
+  }
+}
+
+void PulpModel::initialise(double angle_rad, double omega_rad_s) {
+  move_walls(angle_rad, omega_rad_s);
+  sph_->initialise();
+}
+
+void PulpModel::step(double dt_s, double angle_rad, double omega_rad_s) {
+  move_walls(angle_rad, omega_rad_s);
+  sph_->step(dt_s);
+}
+
+double PulpModel::drive_torque_Nm() const {
+  double t = 0.0;
+  for (const auto& l : sph_->surface_loads()) t -= l.torque_z_Nm;
+  return t;
+}
+
+std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
+  const Mat3 rot = dem::rotation_z(angle_rad);
+  std::vector<Vec3> points;
+  for (const auto& pr : probes_) points.push_back(pr.mill_frame ? Vec3(rot * pr.point_m) : pr.point_m);
+  return sph_->sample_pressure_Pa(points);
+}
+
+std::size_t PulpModel::leaked() const {
+  std::size_t n = 0;
+  for (const Vec3& x : sph_->fluid().position_m)
+    if (x[0] * x[0] + x[1] * x[1] > radius_m_ * radius_m_ || x[2] < 0.0 || x[2] > length_m_) ++n;
+  return n;
+}
+
+}  // namespace millsim::sim

@@ -1,0 +1,197 @@
+// Unit tests of the SPH parts: kernels, equation of state, lattice generation, periodic bins, and
+// the conservation and thread independence of the system on small cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../../support/sph_cases.hpp"
+#include "millsim/core/constants.hpp"
+#include "millsim/core/error.hpp"
+#include "millsim/core/parallel.hpp"
+#include "millsim/sph/kernel.hpp"
+
+namespace millsim::sph {
+namespace {
+
+// ∫ W dV = 1 (kernel normalisation), by the midpoint rule on a fine grid.
+template <class K>
+double kernel_integral(const K& k, int dim) {
+  const double h = k.h, step = h / (dim == 2 ? 100.0 : 40.0);
+  const int n = static_cast<int>(std::ceil(2.0 * h / step));
+  double sum = 0.0;
+  for (int i = -n; i < n; ++i)
+    for (int j = -n; j < n; ++j) {
+      const double x = (i + 0.5) * step, y = (j + 0.5) * step;
+      if (dim == 2) {
+        sum += k.value(std::hypot(x, y)) * step * step;
+      } else {
+        for (int l = -n; l < n; ++l)
+          sum += k.value(std::sqrt(x * x + y * y + (l + 0.5) * step * (l + 0.5) * step)) * step *
+                 step * step;
+      }
+    }
+  return sum;
+}
+
+TEST(SphKernel, NormalisedIn2DAnd3D) {
+  EXPECT_NEAR(kernel_integral(WendlandC2(0.01, 2), 2), 1.0, 1e-4);
+  EXPECT_NEAR(kernel_integral(CubicSpline(0.01, 2), 2), 1.0, 1e-4);
+  EXPECT_NEAR(kernel_integral(WendlandC2(0.01, 3), 3), 1.0, 1e-3);
+  EXPECT_NEAR(kernel_integral(CubicSpline(0.01, 3), 3), 1.0, 1e-3);
+}
+
+TEST(SphKernel, GradientFactorIsDerivativeOverR) {
+  for (double q : {0.1, 0.5, 0.9, 1.1, 1.5, 1.9}) {
+    const double h = 0.02, r = q * h, e = 1e-7 * h;
+    const WendlandC2 w(h, 3);
+    const CubicSpline c(h, 2);
+    EXPECT_NEAR(w.gradient_factor(r), (w.value(r + e) - w.value(r - e)) / (2 * e) / r,
+                1e-6 * std::abs(w.gradient_factor(r)));
+    EXPECT_NEAR(c.gradient_factor(r), (c.value(r + e) - c.value(r - e)) / (2 * e) / r,
+                1e-6 * std::abs(c.gradient_factor(r)));
+  }
+  EXPECT_EQ(WendlandC2(0.01, 3).value(0.02), 0.0);
+  EXPECT_EQ(CubicSpline(0.01, 3).gradient_factor(0.0201), 0.0);
+}
+
+TEST(SphTait, InverseEnergyAndSoundSpeed) {
+  Tait eos{1000.0, 20.0, 7.0, 50.0};
+  for (double rho : {990.0, 1000.0, 1013.0}) {
+    EXPECT_NEAR(eos.density(eos.pressure_Pa(rho)), rho, 1e-9);
+    // de/dρ = p/ρ² (first law for a barotropic fluid) and c² = dp/dρ.
+    const double e = 1e-4;
+    EXPECT_NEAR((eos.energy_J_kg(rho + e) - eos.energy_J_kg(rho - e)) / (2 * e),
+                eos.pressure_Pa(rho) / (rho * rho), 1e-6);
+    const double c = eos.sound_speed_m_s(rho);
+    EXPECT_NEAR((eos.pressure_Pa(rho + e) - eos.pressure_Pa(rho - e)) / (2 * e), c * c, 1e-4);
+  }
+  EXPECT_EQ(eos.pressure_Pa(1000.0), 50.0);
+  EXPECT_EQ(eos.energy_J_kg(1000.0), 0.0);
+}
+
+TEST(SphLattice, BoxHoldsItsCellsAndWallLayers) {
+  // A 0.1 × 0.05 box at dp = 0.01 in 2-D: 10 × 5 fluid points.
+  const geometry::Surface box =
+      test::box_surface(Vec3(0.0, 0.0, -0.05), Vec3(0.1, 0.05, 0.05), "box");
+  LatticeSpec ls;
+  ls.dp_m = 0.01;
+  ls.dimension = 2;
+  ls.wall_depth_m = 0.026;
+  ls.seed_m = Vec3(0.05, 0.025, 0.0);
+  const Lattice l = build_lattice({&box}, ls);
+  EXPECT_EQ(l.fluid_points_m.size(), 50u);
+  // Three layers (depths 0.5, 1.5, 2.5 dp < 2.6 dp) round the box, less the three points of each
+  // corner block further than the wall depth from both faces' edge: (1.5, 2.5), (2.5, 1.5) and
+  // (2.5, 2.5) dp from the corner are 2.9 dp and more away.
+  EXPECT_EQ(l.walls.size(), static_cast<std::size_t>((10 + 6) * (5 + 6) - 50 - 4 * 3));
+  for (const Vec3& p : l.fluid_points_m) {
+    EXPECT_GT(p[0], 0.0);
+    EXPECT_LT(p[1], 0.05);
+  }
+  // Each boundary particle is rebuilt from its triangle exactly where the lattice put it.
+  for (std::size_t w = 0; w < l.walls.size(); ++w) {
+    const auto& t = box.triangles[l.walls.triangle[w]];
+    const Vec3 &a = box.nodes_m[t[0]], &b = box.nodes_m[t[1]], &c = box.nodes_m[t[2]];
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const auto& lam = l.walls.weight[w];
+    const Vec3 x = lam[0] * a + lam[1] * b + lam[2] * c + l.walls.offset_m[w] * n;
+    EXPECT_LT((x - l.walls.position_m[w]).norm(), 1e-12);
+    EXPECT_LT(l.walls.offset_m[w], 0.0);
+  }
+  // Filling: the lowest rows first.
+  const auto filled = fill_to_volume(l.fluid_points_m, l.cell_volume, 0.1 * 0.02, Vec3(0, -9.8, 0));
+  ASSERT_EQ(filled.size(), 20u);
+  for (const Vec3& p : filled) EXPECT_LT(p[1], 0.02);
+  EXPECT_THROW(fill_to_volume(l.fluid_points_m, l.cell_volume, 1.0, Vec3(0, -9.8, 0)), Error);
+  // A seed outside the walls is refused.
+  ls.seed_m = Vec3(0.5, 0.025, 0.0);
+  EXPECT_THROW(build_lattice({&box}, ls), Error);
+}
+
+TEST(SphCellBins, PeriodicSeparationAndWrap) {
+  const CellBins bins(Vec3(0, 0, 0), Vec3(1, 1, 1), 0.2, {true, false, false}, 3);
+  EXPECT_NEAR(bins.separation(Vec3(0.95, 0.5, 0.5), Vec3(0.05, 0.5, 0.5))[0], -0.1, 1e-12);
+  Vec3 p(1.05, 0.5, 0.5);
+  bins.wrap(p);
+  EXPECT_NEAR(p[0], 0.05, 1e-12);
+  EXPECT_THROW(CellBins(Vec3(0, 0, 0), Vec3(0.3, 1, 1), 0.2, {true, false, false}, 3), Error);
+}
+
+// A small periodic box of liquid with random velocities of zero mean and no gravity.
+SphSystem periodic_box(unsigned seed) {
+  SphSettings st;
+  st.dimension = 2;
+  st.dp_m = 0.01;
+  st.eos.c0_m_s = 10.0;
+  st.eos.background_Pa = 1000.0;
+  st.gravity_m_s2 = Vec3::Zero();
+  st.viscosity_Pa_s = 0.01;
+  st.domain_lower_m = Vec3(0, 0, -0.1);
+  st.domain_upper_m = Vec3(0.12, 0.12, 0.1);
+  st.periodic = {true, true, false};
+  Fluid f;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      f.add(Vec3((i + 0.5) * 0.01, (j + 0.5) * 0.01, 0.0), Vec3(u(rng), u(rng), 0.0),
+            1000.0 + 2.0 * u(rng), 0.1);
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& v : f.velocity_m_s) mean += v;
+  mean /= static_cast<double>(f.size());
+  for (Vec3& v : f.velocity_m_s) v -= mean;
+  return SphSystem(std::move(f), WallParticles{}, {}, st);
+}
+
+TEST(SphSystem, PeriodicBoxConservesMassAndMomentum) {
+  SphSystem sys = periodic_box(3);
+  sys.initialise();
+  const double mass = sys.total_mass_kg();
+  Vec3 p0 = sys.total_momentum();
+  const double scale = mass * 0.05;
+  for (int s = 0; s < 200; ++s) sys.step(1e-4);
+  EXPECT_EQ(sys.total_mass_kg(), mass);
+  // Pair forces are antisymmetric term by term: momentum is kept to round-off.
+  EXPECT_LT((sys.total_momentum() - p0).norm(), 1e-12 * scale);
+}
+
+TEST(SphSystem, ResultsIndependentOfThreadsAndRestoreContinuesBitForBit) {
+  const int threads = thread_count();
+  auto run = [](int n, SphState* half) {
+    set_thread_count(n);
+    SphSystem sys = periodic_box(5);
+    sys.initialise();
+    for (int s = 0; s < 60; ++s) {
+      if (s == 30 && half) *half = sys.state();
+      sys.step(1e-4);
+    }
+    return sys.state();
+  };
+  SphState half;
+  const SphState one = run(1, &half);
+  const SphState two = run(2, nullptr);
+  set_thread_count(threads);
+  EXPECT_EQ(one.fluid.position_m, two.fluid.position_m);
+  EXPECT_EQ(one.fluid.density_kg_m3, two.fluid.density_kg_m3);
+  SphSystem resumed = periodic_box(5);
+  resumed.restore(half);
+  for (int s = 30; s < 60; ++s) resumed.step(1e-4);
+  EXPECT_EQ(resumed.state().fluid.position_m, one.fluid.position_m);
+  EXPECT_EQ(resumed.state().fluid.velocity_m_s, one.fluid.velocity_m_s);
+}
+
+TEST(SphSystem, NonFiniteStateStopsWithDiagnosis) {
+  SphSystem sys = periodic_box(7);
+  sys.initialise();
+  sys.mutable_fluid().velocity_m_s[3] = Vec3(std::nan(""), 0, 0);
+  try {
+    sys.step(1e-4);
+    FAIL() << "no instability reported";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace millsim::sph
