@@ -18,12 +18,17 @@ constexpr double kDefaultFreeSurface2D = 1.5;  // ∇·r below which a particle 
 constexpr double kDefaultFreeSurface3D = 2.4;
 
 // Fourtakas et al. (2019), eq. 10: the density difference of the hydrostatic pressure field
-// between b and a, ρ₀[(1 + ρ₀ g·(x_b − x_a)/B)^(1/γ) − 1], for the diffusion term to leave alone;
-// to first order in ρ₀ g·x_ba/B (< 10⁻³ over a kernel support at c₀ ≥ 10 √(g H)) it is
-// ρ₀ g·x_ba / c₀², which spares a pow() per pair.
-inline double hydrostatic_density_difference(double rho0_over_c02, const Vec3& g,
+// between b and a, for the diffusion term to leave alone. Over a kernel support it is, to first
+// order in the pair separation, ρ_a g·x_ba / c_a², with c_a² = dp/dρ at ρ_a, the local sound
+// speed: the density a hydrostatic pressure step ρ_a g·x_ba makes at a's state. Fourtakas et
+// al. evaluate it at the reference state, ρ₀ g·x_ba / c₀², which at depth d under a Tait
+// equation is too large by the factor (ρ/ρ₀)^(γ−2) ≈ 1 + (γ − 2) g d / c₀² (5 % at the bottom
+// of a column with c₀ = 10 √(g H)): the diffusion then pulls towards a pressure gradient that
+// much too steep, and the settled hydrostatic tank held particle pressures 1.6 % above ρ g d at
+// the floor. The local factor ρ_a / c_a² costs one pow() per particle, not per pair.
+inline double hydrostatic_density_difference(double rho_over_c2_a, const Vec3& g,
                                              const Vec3& x_ba) {
-  return rho0_over_c02 * g.dot(x_ba);
+  return rho_over_c2_a * g.dot(x_ba);
 }
 
 }  // namespace
@@ -211,7 +216,6 @@ void SphSystem::density_rates_with(const K& kernel) {
   const double diffusion = 2.0 * st.delta * h * c0;  // Molteni & Colagrossi (2009), eq. 11
   const bool fourtakas = st.diffusion == DensityDiffusion::fourtakas;
   const bool diffuse = st.diffusion != DensityDiffusion::none;
-  const double rho0_over_c02 = eos.rho0_kg_m3 / (c0 * c0);
   const Vec3 g = st.gravity_m_s2;
   const bool shifting = st.shifting;
   Fluid& f = fluid_;
@@ -220,6 +224,8 @@ void SphSystem::density_rates_with(const K& kernel) {
     const Vec3& xa = f.position_m[a];
     const Vec3& va = f.velocity_m_s[a];
     const double rho_a = f.density_kg_m3[a];
+    const double c_a = fourtakas ? eos.sound_speed_m_s(rho_a) : c0;
+    const double rho_over_c2_a = rho_a / (c_a * c_a);
     double drho = 0.0, diff = 0.0, div_r = 0.0;
     Vec3 grad_c = Vec3::Zero();
     for (Index k = ff_start_[a]; k < ff_start_[a + 1]; ++k) {
@@ -233,7 +239,7 @@ void SphSystem::density_rates_with(const K& kernel) {
       const double V_b = m_b / rho_b;
       if (diffuse) {
         double d_rho = rho_b - rho_a;
-        if (fourtakas) d_rho -= hydrostatic_density_difference(rho0_over_c02, g, -r);
+        if (fourtakas) d_rho -= hydrostatic_density_difference(rho_over_c2_a, g, -r);
         diff += d_rho * F * V_b;
       }
       if (shifting) {
