@@ -13,7 +13,7 @@ packages=(
   clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
 )
 if [[ "${MILLSIM_WITH_PEERS:-0}" == "1" ]]; then
-  packages+=(liggghts calculix-ccx)  # bench/liggghts, bench/calculix
+  packages+=(liggghts calculix-ccx python3-pysph)  # bench/liggghts, bench/calculix, bench/pysph
 fi
 missing=()
 for p in "${packages[@]}"; do
