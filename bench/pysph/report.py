@@ -9,7 +9,8 @@ particle_steps_per_s, total_particle_steps_per_s; optional keys
 rhs_evals_per_step (force/RHS evaluations per time step), tag, cpu_seconds.
 For each thread count, prints each code's throughput, the throughput per RHS
 evaluation (particle-steps/s x evals/step) where known, and the ratio to the
-PySPH "default" line at the same thread count. Only the standard library.
+fastest PySPH "default" line at the same thread count (on a shared machine
+the fastest run is the least disturbed one). Only the standard library.
 """
 import json
 import sys
@@ -44,11 +45,13 @@ def main(argv):
     ref = {}
     for d in rows:
         if d['code'] == 'pysph' and d.get('tag', 'default') in ('', 'default'):
-            ref[d['threads']] = d  # the last default line per thread count
+            r = ref.get(d['threads'])
+            if r is None or d['particle_steps_per_s'] > r['particle_steps_per_s']:
+                ref[d['threads']] = d  # fastest default line per thread count
     hdr = ('code', 'tag', 'thr', 'fluid', 'wall', 'steps', 'seconds',
            'cpu_s', 'fluid p-steps/s', 'all p-steps/s', 'evals', 'fluid p-evals/s',
-           'x pysph')
-    fmt = '%-8s %-22s %3s %7s %7s %5s %8s %8s %15s %14s %5s %15s %7s'
+           'x best pysph')
+    fmt = '%-8s %-22s %3s %7s %7s %5s %8s %8s %15s %14s %5s %15s %12s'
     print(fmt % hdr)
     for d in sorted(rows, key=lambda r: (r['threads'], r['code'] != 'pysph',
                                          r['code'], r.get('tag', ''))):
