@@ -18,3 +18,8 @@ target_link_libraries(millsim_export_liggghts PRIVATE millsim_lib CLI11::CLI11)
 add_executable(millsim_export_calculix ${CMAKE_CURRENT_SOURCE_DIR}/calculix/export_inp.cpp)
 target_compile_options(millsim_export_calculix PRIVATE ${MILLSIM_WARNINGS})
 target_link_libraries(millsim_export_calculix PRIVATE millsim_lib CLI11::CLI11)
+
+# SPH throughput on the 3-D dam break, side by side with PySPH (bench/pysph/README.md).
+add_executable(millsim_sph_bench ${CMAKE_CURRENT_SOURCE_DIR}/sph/dam_break_3d.cpp)
+target_compile_options(millsim_sph_bench PRIVATE ${MILLSIM_WARNINGS})
+target_link_libraries(millsim_sph_bench PRIVATE millsim_lib CLI11::CLI11)

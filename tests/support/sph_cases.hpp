@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "millsim/geometry/box.hpp"
 #include "millsim/geometry/mill_geometry.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/sph/lattice.hpp"
@@ -12,40 +13,14 @@
 
 namespace millsim::test {
 
-// A closed box [lower, upper], two triangles per face, every normal pointing into the box.
+// A closed box [lower, upper], every normal pointing into the box.
 inline geometry::Surface box_surface(const Vec3& lo, const Vec3& hi, const std::string& name) {
-  geometry::Surface s;
-  s.name = name;
-  for (int k = 0; k < 8; ++k)
-    s.nodes_m.emplace_back((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
-                           (k & 4) ? hi[2] : lo[2]);
-  // Quads given counter-clockwise seen from inside the box.
-  const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
-                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
-  for (const auto& q : quads) {
-    s.triangles.push_back({q[0], q[1], q[2]});
-    s.triangles.push_back({q[0], q[2], q[3]});
-  }
-  // Orient each triangle so its normal points to the box centre.
-  const Vec3 centre = 0.5 * (lo + hi);
-  for (auto& t : s.triangles) {
-    const Vec3 &a = s.nodes_m[t[0]], &b = s.nodes_m[t[1]], &c = s.nodes_m[t[2]];
-    if ((b - a).cross(c - a).dot(centre - a) < 0.0) std::swap(t[1], t[2]);
-  }
-  s.velocities_m_s.assign(s.nodes_m.size(), Vec3::Zero());
-  s.clear_forces();
-  return s;
+  return geometry::surface_at_rest(geometry::closed_box(lo, hi, name));
 }
 
 // A surface from a body-frame mesh, at rest.
 inline geometry::Surface surface_of(const geometry::TriangleMesh& m) {
-  geometry::Surface s;
-  s.name = m.name;
-  s.nodes_m = m.nodes_m;
-  s.triangles = m.triangles;
-  s.velocities_m_s.assign(s.nodes_m.size(), Vec3::Zero());
-  s.clear_forces();
-  return s;
+  return geometry::surface_at_rest(m);
 }
 
 }  // namespace millsim::test

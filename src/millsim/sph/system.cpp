@@ -220,6 +220,9 @@ void SphSystem::density_rates_with(const K& kernel) {
   const bool shifting = st.shifting;
   Fluid& f = fluid_;
   const WallParticles& wp = walls_;
+  // Per-particle quotients, so that the pair loop divides as little as possible.
+  volume_.resize(f.size());
+  parallel_for(f.size(), [&](std::size_t a) { volume_[a] = f.mass_kg[a] / f.density_kg_m3[a]; });
   parallel_for(f.size(), [&](std::size_t a) {
     const Vec3& xa = f.position_m[a];
     const Vec3& va = f.velocity_m_s[a];
@@ -236,7 +239,7 @@ void SphSystem::density_rates_with(const K& kernel) {
       const double F = kernel.gradient_factor(std::sqrt(r2));
       const double m_b = f.mass_kg[b], rho_b = f.density_kg_m3[b];
       drho += m_b * (va - f.velocity_m_s[b]).dot(r) * F;
-      const double V_b = m_b / rho_b;
+      const double V_b = volume_[b];
       if (diffuse) {
         double d_rho = rho_b - rho_a;
         if (fourtakas) d_rho -= hydrostatic_density_difference(rho_over_c2_a, g, -r);
@@ -288,7 +291,17 @@ void SphSystem::forces_with(const K& kernel) {
   Fluid& f = fluid_;
   WallParticles& wp = walls_;
 
-  parallel_for(nf, [&](std::size_t a) { f.pressure_Pa[a] = eos.pressure_Pa(f.density_kg_m3[a]); });
+  inverse_density_.resize(nf);
+  pressure_over_rho2_.resize(nf);
+  wall_mass_.resize(wp.size());
+  wall_pressure_over_rho2_.resize(wp.size());
+  wall_inverse_density_.resize(wp.size());
+  parallel_for(nf, [&](std::size_t a) {
+    const double rho = f.density_kg_m3[a];
+    f.pressure_Pa[a] = eos.pressure_Pa(rho);
+    inverse_density_[a] = 1.0 / rho;
+    pressure_over_rho2_[a] = f.pressure_Pa[a] / (rho * rho);
+  });
 
   // Boundary particles: pressure extrapolated from the fluid with the wall's acceleration, and
   // the no-slip velocity 2 v_w − ṽ (Adami, Hu & Adams 2012, eqs. 22-23, 27).
@@ -316,7 +329,11 @@ void SphSystem::forces_with(const K& kernel) {
       wp.pressure_Pa[w] = eos.background_Pa;
       wp.no_slip_velocity_m_s[w] = wp.velocity_m_s[w];
     }
-    wp.density_kg_m3[w] = eos.density(wp.pressure_Pa[w]);
+    const double rho_w = eos.density(wp.pressure_Pa[w]);
+    wp.density_kg_m3[w] = rho_w;
+    wall_mass_[w] = rho_w * wp.volume[w];  // fixed volume, density from the wall pressure
+    wall_pressure_over_rho2_[w] = wp.pressure_Pa[w] / (rho_w * rho_w);
+    wall_inverse_density_[w] = 1.0 / rho_w;
   });
 
   // The acceleration of fluid particle a by wall particle w (pressure and viscosity): one
@@ -324,19 +341,21 @@ void SphSystem::forces_with(const K& kernel) {
   // opposite to the last bit.
   const bool no_slip = st.no_slip;
   auto wall_pair = [&](std::size_t a, Index w, const Vec3& r, double r2, double F) {
-    const double rho_a = f.density_kg_m3[a], rho_w = wp.density_kg_m3[w];
-    const double m_w = rho_w * wp.volume[w];  // fixed volume, density from the wall pressure
-    const double p_term = f.pressure_Pa[a] / (rho_a * rho_a) + wp.pressure_Pa[w] / (rho_w * rho_w);
+    const double m_w = wall_mass_[w];
+    const double p_term = pressure_over_rho2_[a] + wall_pressure_over_rho2_[w];
     Vec3 acc = (-m_w * p_term * F) * r;
     const double vr = (f.velocity_m_s[a] - wp.velocity_m_s[w]).dot(r);
     if (vr < 0.0 && alpha > 0.0) {
       const double mu_ab = h * vr / (r2 + eta2);
-      const double pi_ab = -alpha * c0 * mu_ab / (0.5 * (rho_a + rho_w));
+      const double pi_ab =
+          -alpha * c0 * mu_ab / (0.5 * (f.density_kg_m3[a] + wp.density_kg_m3[w]));
       acc -= (m_w * pi_ab * F) * r;
     }
     if (no_slip && two_mu > 0.0) {
       const Vec3 v_visc = f.velocity_m_s[a] - wp.no_slip_velocity_m_s[w];
-      acc += (m_w * two_mu / (rho_a * rho_w) * r2 * F / (r2 + eta2)) * v_visc;
+      acc += (m_w * two_mu * inverse_density_[a] * wall_inverse_density_[w] * r2 * F /
+              (r2 + eta2)) *
+             v_visc;
     }
     return acc;
   };
@@ -346,7 +365,8 @@ void SphSystem::forces_with(const K& kernel) {
     const Vec3& xa = f.position_m[a];
     const Vec3& va = f.velocity_m_s[a];
     const double rho_a = f.density_kg_m3[a];
-    const double pa_term = f.pressure_Pa[a] / (rho_a * rho_a);
+    const double pa_term = pressure_over_rho2_[a];
+    const double inv_rho_a = inverse_density_[a];
     Vec3 acc = g;
     for (Index k = ff_start_[a]; k < ff_start_[a + 1]; ++k) {
       const Index b = ff_[k];
@@ -358,14 +378,16 @@ void SphSystem::forces_with(const K& kernel) {
       const Vec3 v_ab = va - f.velocity_m_s[b];
       const double vr = v_ab.dot(r);
       // Pressure (Monaghan 1992, eq. 3.3) and artificial viscosity (eq. 4.1).
-      double scalar = -m_b * (pa_term + f.pressure_Pa[b] / (rho_b * rho_b));
+      const double inv_r2_eta2 = 1.0 / (r2 + eta2);
+      double scalar = -m_b * (pa_term + pressure_over_rho2_[b]);
       if (vr < 0.0 && alpha > 0.0) {
-        const double mu_ab = h * vr / (r2 + eta2);
+        const double mu_ab = h * vr * inv_r2_eta2;
         scalar += m_b * alpha * c0 * mu_ab / (0.5 * (rho_a + rho_b));
       }
       acc += (scalar * F) * r;
       // Laminar viscosity (Morris, Fox & Zhu 1997, eq. 8).
-      if (two_mu > 0.0) acc += (m_b * two_mu / (rho_a * rho_b) * r2 * F / (r2 + eta2)) * v_ab;
+      if (two_mu > 0.0)
+        acc += (m_b * two_mu * inv_rho_a * inverse_density_[b] * r2 * F * inv_r2_eta2) * v_ab;
     }
     for (Index k = fw_start_[a]; k < fw_start_[a + 1]; ++k) {
       const Index w = fw_[k];

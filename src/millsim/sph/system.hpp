@@ -106,6 +106,9 @@ class SphSystem {
   std::vector<Index> ff_start_, ff_, fw_start_, fw_, wf_start_, wf_;
   std::vector<Vec3> fluid_at_build_, wall_at_build_;
   std::vector<Vec3> shift_;  // particle shifting displacement of the last evaluation
+  // Derived per-particle quotients of the current evaluation (not state: recomputed each time).
+  std::vector<double> volume_, inverse_density_, pressure_over_rho2_;
+  std::vector<double> wall_mass_, wall_pressure_over_rho2_, wall_inverse_density_;
   std::vector<SurfaceLoad> loads_;
   std::vector<std::vector<Vec3>> node_forces_;
   long long steps_ = 0, rebuilds_ = 0;
