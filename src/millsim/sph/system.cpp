@@ -12,7 +12,12 @@ namespace millsim::sph {
 
 namespace {
 
-// η² = 0.01 h² keeps the viscous terms finite for nearly coincident particles (Monaghan 1992).
+// η² = 0.01 h² keeps the artificial viscosity finite for nearly coincident particles (Monaghan
+// 1992). The laminar term of Morris et al. (1997, eq. 8) needs no such guard here: its
+// x_ab·∇W/(r² + η²) = r² F/(r² + η²) with F = W'/r, which both kernels keep finite at r = 0, so it
+// is written as F itself. With η² it under-stated the viscosity by 1.25 % at h = 1.5 dp (the
+// lattice sum Σ V_b (−F) y_ab² r²/(r² + η²) is 0.985 instead of 0.997), which a Poiseuille
+// channel reads as a centre-line speed 1.5 % too high at every resolution.
 constexpr double kEta2Fraction = 0.01;
 constexpr double kDefaultFreeSurface2D = 1.5;  // ∇·r below which a particle is at the surface
 constexpr double kDefaultFreeSurface3D = 2.4;
@@ -336,7 +341,7 @@ void SphSystem::forces_with(const K& kernel) {
     }
     if (no_slip && two_mu > 0.0) {
       const Vec3 v_visc = f.velocity_m_s[a] - wp.no_slip_velocity_m_s[w];
-      acc += (m_w * two_mu / (rho_a * rho_w) * r2 * F / (r2 + eta2)) * v_visc;
+      acc += (m_w * two_mu / (rho_a * rho_w) * F) * v_visc;
     }
     return acc;
   };
@@ -365,7 +370,7 @@ void SphSystem::forces_with(const K& kernel) {
       }
       acc += (scalar * F) * r;
       // Laminar viscosity (Morris, Fox & Zhu 1997, eq. 8).
-      if (two_mu > 0.0) acc += (m_b * two_mu / (rho_a * rho_b) * r2 * F / (r2 + eta2)) * v_ab;
+      if (two_mu > 0.0) acc += (m_b * two_mu / (rho_a * rho_b) * F) * v_ab;
     }
     for (Index k = fw_start_[a]; k < fw_start_[a + 1]; ++k) {
       const Index w = fw_[k];
