@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "millsim/geometry/mill_geometry.hpp"
@@ -35,6 +36,28 @@ inline geometry::Surface box_surface(const Vec3& lo, const Vec3& hi, const std::
   s.velocities_m_s.assign(s.nodes_m.size(), Vec3::Zero());
   s.clear_forces();
   return s;
+}
+
+// A flat rectangular wall: the plane through `origin` spanned by edges `u` and `v`, two
+// triangles whose normal u × v points to the fluid side, at rest.
+inline geometry::Surface plate_surface(const Vec3& origin, const Vec3& u, const Vec3& v,
+                                       const std::string& name) {
+  geometry::Surface s;
+  s.name = name;
+  s.nodes_m = {origin, origin + u, origin + u + v, origin + v};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}};
+  s.velocities_m_s.assign(s.nodes_m.size(), Vec3::Zero());
+  s.clear_forces();
+  return s;
+}
+
+// Fluid particles of density ρ₀ (pressure p_b) at rest on the given points, each of mass ρ₀ V:
+// the start of a flow without a hydrostatic pressure field (body-force driven, periodic).
+inline sph::Fluid uniform_fluid(const std::vector<Vec3>& points_m, double cell_volume,
+                                double rho0_kg_m3) {
+  sph::Fluid f;
+  for (const Vec3& p : points_m) f.add(p, Vec3::Zero(), rho0_kg_m3, rho0_kg_m3 * cell_volume);
+  return f;
 }
 
 // A surface from a body-frame mesh, at rest.
