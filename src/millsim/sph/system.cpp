@@ -223,6 +223,7 @@ void SphSystem::density_rates_with(const K& kernel) {
   const bool diffuse = st.diffusion != DensityDiffusion::none;
   const Vec3 g = st.gravity_m_s2;
   const bool shifting = st.shifting;
+  const bool planar = st.dimension == 2;
   Fluid& f = fluid_;
   const WallParticles& wp = walls_;
   parallel_for(f.size(), [&](std::size_t a) {
@@ -272,6 +273,11 @@ void SphSystem::density_rates_with(const K& kernel) {
       shift_[a] = div_r < st.free_surface_divergence
                       ? Vec3(Vec3::Zero())
                       : Vec3(-st.shifting_coefficient * h * va.norm() * grad_c);
+      // In 2-D the shift stays in the plane, as the acceleration does (forces_with): out of the
+      // plane it would push a particle off by round-off further off (away from its neighbours),
+      // with nothing to bring it back; the particles then left the plane and the walls took
+      // out-of-plane loads the fluid never felt (a 2-D closed tank lost momentum balance).
+      if (planar) shift_[a][2] = 0.0;
     }
   });
 }
