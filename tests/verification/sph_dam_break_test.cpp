@@ -82,6 +82,7 @@ struct DamBreakResult {
   double mass_change = 0.0;
   bool all_inside = true;
   std::size_t particles = 0;
+  int cells_per_a = 0;
   double dt_s = 0.0;
   long steps = 0;
 };
@@ -138,6 +139,7 @@ DamBreakResult run_dam_break(int dimension, int cells_per_a) {
   for (const Vec3& p : sys.fluid().position_m)
     if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) r.all_inside = false;
   r.particles = sys.fluid().size();
+  r.cells_per_a = cells_per_a;
   r.dt_s = dt;
   r.steps = steps;
   return r;
@@ -167,8 +169,8 @@ double rms_error(const DamBreakResult& r, double shift, bool print) {
 }
 
 void check(const DamBreakResult& r, const char* name) {
-  std::printf("%s: %zu particles, dt %.3g s, %ld steps; with the gate shift +%.3f:\n", name,
-              r.particles, r.dt_s, r.steps, kGateShiftT);
+  std::printf("%s, a = %d dp: %zu particles, dt %.3g s, %ld steps; with the gate shift +%.3f:\n",
+              name, r.cells_per_a, r.particles, r.dt_s, r.steps, kGateShiftT);
   const double shifted = rms_error(r, kGateShiftT, true);
   const double unshifted = rms_error(r, 0.0, false);
   std::printf("  RMS error %.2f %% (without the shift %.2f %%)\n", 100.0 * shifted,
@@ -184,11 +186,11 @@ void check(const DamBreakResult& r, const char* name) {
 }
 
 TEST(SphDamBreak, MartinMoyce2D) {
-  check(run_dam_break(2, 20), "2-D, a = 20 dp");
+  check(run_dam_break(2, 20 * test::sph_refinement()), "2-D");
 }
 
 TEST(SphDamBreak, MartinMoyce3DChannel) {
-  check(run_dam_break(3, 10), "3-D channel a wide, a = 10 dp");
+  check(run_dam_break(3, 10 * test::sph_refinement()), "3-D channel a wide");
 }
 
 }  // namespace

@@ -224,7 +224,8 @@ TEST(SphDrumSpinUp, FilledDrumReachesRigidRotation) {
   // Times in viscous units τ = ν t/R²: the ramp ends at 0.02; the slowest mode decays as
   // e^(−14.68 τ), to 0.07 % of Ω R by τ = 0.5, the steady state.
   const std::vector<double> taus{0.05, 0.1, 0.2, 0.5};
-  const auto snaps = run_spin_up(30, taus);
+  const int cells = 30 * test::sph_refinement();
+  const auto snaps = run_spin_up(cells, taus);
   for (const Snapshot& s : snaps) {
     std::printf("tau %.2f: L / (Omega sum m r^2) SPH %.4f, series %.4f; drive torque %.3g N m/m\n",
                 s.tau, s.l_sph, s.l_exact, -s.torque_Nm_m);
@@ -237,7 +238,7 @@ TEST(SphDrumSpinUp, FilledDrumReachesRigidRotation) {
       }
       // The spin-up on the viscous time scale: rings near 0.3, 0.6 and 0.9 R against the series.
       for (double probe : {0.3, 0.6, 0.9}) {
-        if (std::abs(x - probe) > 0.5 / 30.0) continue;
+        if (std::abs(x - probe) > 0.5 / cells) continue;
         std::printf(
             "  r/R %.3f: u SPH %.5f, series %.5f m/s, error %+.2f %% of Omega R "
             "(tolerance %.2f %%)\n",

@@ -36,7 +36,7 @@ constexpr double kMeasure_s = 1.0;  // then averages over this window
 constexpr double kViscosity_Pa_s = 1.0;
 
 TankResult run_tank(sph::KernelType kernel, double h_factor) {
-  const double width = 0.4, H = 0.2, dp = H / 20.0;
+  const double width = 0.4, H = 0.2, dp = H / (20.0 * test::sph_refinement());
   const Vec3 lo(0.0, 0.0, -0.05), hi(width, 0.3, 0.05);
   geometry::Surface tank = test::box_surface(lo, hi, "tank");
   sph::SphSettings st;

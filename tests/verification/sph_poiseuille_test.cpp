@@ -153,7 +153,7 @@ TEST(SphPoiseuille, StartFromRestMorris1997) {
   // the steady state at t = 45 × 0.0225 s ≈ 1 s (the slowest mode has decayed to e^−π² ~ 5e-5).
   const std::vector<double> times{0.0225, 0.045, 0.1125, 0.225, 45 * 0.0225};
   const std::vector<double> centre_reference{0.1786, 0.3388, 0.6600, 0.8880, 1.0};
-  const auto profiles = run_poiseuille(20, times);
+  const auto profiles = run_poiseuille(20 * test::sph_refinement(), times);
   for (std::size_t i = 0; i < profiles.size(); ++i) {
     const Profile& p = profiles[i];
     std::printf(
