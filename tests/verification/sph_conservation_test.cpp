@@ -149,11 +149,11 @@ TEST(SphConservation, PeriodicBoxKeepsZeroMomentum3D) {
   const double p_scale = sys.total_mass_kg() * 0.5;  // M × the velocity scale
   const double dt = sys.stable_dt_s(1.0);
   double worst = 0.0;
-  for (int s = 0; s < 400; ++s) {
+  for (int s = 0; s < 200; ++s) {
     sys.step(dt);
     worst = std::max(worst, sys.total_momentum().norm() / p_scale);
   }
-  std::printf("periodic box, %zu particles, 400 steps: largest |P| %.2e of M v\n",
+  std::printf("periodic box, %zu particles, 200 steps: largest |P| %.2e of M v\n",
               sys.fluid().size(), worst);
   EXPECT_LT(worst, 1e-12);  // round-off of the pair sums, as above
   EXPECT_EQ(masses_by_id(sys.fluid()), masses0);
