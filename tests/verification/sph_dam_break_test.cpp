@@ -6,7 +6,7 @@
 // column was freed by removing a barrier, which takes a finite time, and the common practice
 // (benchmarks.md) adds ΔT = 0.175 to the simulated T before comparing. The test compares Z_sim at
 // T − 0.175 with the measured Z at T. Without the shift the simulated front leads the measured
-// one by 8–12 % RMS (printed), as in most published SPH and VOF comparisons with this table.
+// one by 8–12 % RMS (printed).
 //
 // Front: the largest x of the largest cluster of fluid particles linked within 1.5 dp (so that
 // droplets and thin sprays thrown ahead do not count), plus dp/2, the half width a particle
@@ -177,7 +177,8 @@ void check(const DamBreakResult& r, const char* name) {
               100.0 * unshifted);
   // 5 % RMS (the project's gate): the front, a tongue a few particles thick, is read to within
   // dp, which is 1.4 % (2-D) to 2.7 % (3-D) of Z at the end of the range and 4 to 8 % at its
-  // start; Martin & Moyce timed the front at marks 0.22 a apart, so their scatter is in T.
+  // start. (The table's steps in Z of 0.222 = ½ in / 2¼ in suggest Martin & Moyce timed the
+  // front at half-inch marks: their scatter is in T.)
   EXPECT_LT(shifted, 0.05);
   // Particle masses never change and none is removed (the sum differs by round-off only, the
   // particles being reordered).

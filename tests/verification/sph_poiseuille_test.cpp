@@ -86,18 +86,18 @@ std::vector<Profile> run_poiseuille(int rows_across, const std::vector<double>& 
   st.dimension = 2;
   st.dp_m = dp;
   st.eos.rho0_kg_m3 = kRho;
-  // Morris et al. (1997), §2.4: the density varies by δ when c₀² ≥ max(U²/δ, ν U/(L δ), F L/δ);
-  // the largest, F L/δ, asks c₀ ≥ 3.2e-3 m/s for δ = 1 %. c₀ = 2 ν/h makes the acoustic step
-  // C_a h/c₀ equal to the viscous one C_v h²/ν, the step the flow needs anyway, and is still
+  // Morris et al. (1997) keep the density variation below δ with c₀² ≥ max(U²/δ, ν U/(L δ),
+  // F L/δ); the largest, F L/δ, asks c₀ ≥ 3.2e-3 m/s for δ = 1 %. c₀ = 2 ν/h makes the acoustic
+  // step C_a h/c₀ equal to the viscous one C_v h²/ν, the step the flow needs anyway, and is still
   // 8 to 16 times that bound (Mach ~ 5e-4).
   st.eos.c0_m_s = (st.courant / st.viscous_coefficient) * kNu / st.h_m();
   // A background pressure keeps the channel in compression: no pressure field drives the flow,
-  // and without one the density drift (−1e-6 Pa in 1 s here) turns the pressure negative. It is
-  // kept at the scale of the flow's own stresses, p_b = ρ F L = 1e-4 Pa (twice the wall shear
-  // stress). In the momentum equation a uniform p_b acts through the registry of the particle
-  // rows sliding over the wall particles, a force ∝ p_b: at p_b = 1e-3 Pa the steady centre-line
-  // speed is 1.3 % high, at 1e-2 Pa 9 %, and at ρ₀ c₀² (the level of the linear equation of state
-  // Morris et al. used, 0.7 Pa) the flow runs away; at 1e-4 Pa it is within 0.1 % of p_b = 0.
+  // and without one the density drift (about −1e-6 Pa in 1 s here) turns the pressure negative.
+  // It is kept at the scale of the flow's own stresses, p_b = ρ F L = 1e-4 Pa (twice the wall
+  // shear stress). In the momentum equation a uniform p_b acts through the registry of the
+  // particle rows sliding over the wall particles, a force ∝ p_b: the steady profile error is
+  // 0.72 % of u_max at p_b = 0, 0.81 % at 1e-4 Pa, 1.6 % at 1e-3 Pa, 9.3 % at 1e-2 Pa, and at
+  // ρ₀ c₀² (0.7 Pa, the level of the linear equation of state p = c² ρ) the flow runs away.
   st.eos.background_Pa = kRho * kForce * kL;
   st.viscosity_Pa_s = kRho * kNu;
   st.alpha = 0.0;  // laminar viscosity only, as Morris et al.
