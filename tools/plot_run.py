@@ -9,6 +9,7 @@ Reads (DESIGN.md section 6):
   torque_by_angle.csv   angle_deg,torque_Nm,samples  the mean torque in each angle bin
   energy.csv            time_s, then any columns     every column is plotted against time_s
   probes.csv (if any)   time_s, <probe>_von_mises_Pa, <probe>_acc_{x,y,z}_m_s2, ...   -> probes.png
+                        or time_s, <probe>_pressure_Pa (pulp)                  -> probes.png
   spectra.csv (if any)  frequency_Hz, <probe>_acc_{x,y,z}_m_s2 ...   amplitude spectra of the
                         probes' acceleration (mill frame, single-sided peak, Hann) -> spectra.png
   collisions.csv (if any)  energy_low_J,energy_high_J,energy_mid_J, then per kind
@@ -123,6 +124,19 @@ def plot_probes(run_dir):
     """probes.csv of an FE structure: von Mises stress and acceleration magnitude per probe."""
     probes = read_table(os.path.join(run_dir, "probes.csv"), ("time_s",))
     names = sorted({c[: -len("_von_mises_Pa")] for c in probes if c.endswith("_von_mises_Pa")})
+    pressures = [c for c in probes if c.endswith("_pressure_Pa")]
+    if not names and pressures:
+        # The pulp's pressure probes (SPH, Shepard-interpolated at the probe points).
+        fig, ax = plt.subplots(figsize=(10, 5))
+        for c in pressures:
+            ax.plot(probes["time_s"], [1e-3 * v for v in probes[c]], lw=0.8,
+                    label=c[: -len("_pressure_Pa")])
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("pulp pressure (kPa, gauge)")
+        ax.set_title("Pulp pressure probes")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+        return save(fig, run_dir, "probes.png")
     if not names:
         raise RunFileError(f"{os.path.join(run_dir, 'probes.csv')}: no probe columns")
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)

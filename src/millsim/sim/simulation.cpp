@@ -1070,7 +1070,14 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["pulp_dp_m"] = info_.pulp_dp_m;
     j["pulp_dt_s"] = info_.pulp_dt_s;
     j["pulp_speed_of_sound_m_s"] = info_.pulp_c0_m_s;
-    j["pulp_leaked"] = pulp->leaked();
+    const std::size_t leaked = pulp->leaked();
+    j["pulp_leaked"] = leaked;
+    if (leaked > 0)
+      std::fprintf(stderr,
+                   "millsim: warning: %zu of %zu pulp particles ended behind the mill's walls "
+                   "(pulp_leaked); the wall treatment does not hold them at this resolution "
+                   "(pulp.dp_m = %g m; see docs/theory.md sec. 13)\n",
+                   leaked, info_.pulp_particles, info_.pulp_dp_m);
     j["pulp_max_speed_m_s"] = sys.max_speed_m_s();
     j["pulp_particle_steps_per_s"] = static_cast<double>(step - first_step) *
                                      static_cast<double>(info_.pulp_particles) /

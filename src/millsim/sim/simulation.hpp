@@ -111,7 +111,7 @@ inline constexpr double kEstimatedSecondsPerBallStep =
     3.2e-7;  // dry SALA mill, docs/performance.md
 // Measured cost of one pulp particle-step on one core, boundary particles included in the
 // particle's share (water-only.toml, docs/performance.md sec. 5).
-inline constexpr double kEstimatedSecondsPerPulpParticleStep = 2.0e-6;
+inline constexpr double kEstimatedSecondsPerPulpParticleStep = 5.0e-6;
 // Measured cost of one element-step of the one-point hexahedron (SALA lining, docs/performance.md).
 inline constexpr double kEstimatedSecondsPerElementStep = 4.5e-7;
 // Measured cost of the DEM-FEM contact per ball-step (dry-elastic.toml, docs/performance.md sec. 4).

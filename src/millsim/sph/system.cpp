@@ -61,6 +61,7 @@ SphSystem::SphSystem(Fluid fluid, WallParticles walls,
   list_radius_m_ = settings_.support_m() * (1.0 + settings_.skin_fraction);
   bins_ = CellBins(settings_.domain_lower_m, settings_.domain_upper_m, list_radius_m_,
                    settings_.periodic, settings_.dimension);
+  wall_bins_ = bins_;
   loads_.assign(surfaces_.size(), SurfaceLoad{});
   node_forces_.resize(surfaces_.size());
   for (std::size_t s = 0; s < surfaces_.size(); ++s)
@@ -141,8 +142,12 @@ void SphSystem::rebuild_neighbours() {
         is_fluid ? fluid_.id[outside] : outside - static_cast<Index>(fluid_.size()), steps_,
         p[0], p[1], p[2]));
   };
-  // Sort the fluid by cell for memory locality, then bin everything again in that order.
-  report_outside(bins_.build(fluid_.position_m, walls_.position_m));
+  // Fluid and boundary particles in separate bins: a pair list scans only the kind it wants.
+  // The fluid is sorted by cell for memory locality, then binned again in that order.
+  const std::vector<Vec3> none;
+  report_outside(bins_.build(fluid_.position_m, none));
+  const Index wall_outside = wall_bins_.build(walls_.position_m, none);
+  if (wall_outside >= 0) report_outside(wall_outside + static_cast<Index>(fluid_.size()));
   const std::vector<Index> order = bins_.first_in_cell_order();
   auto permute = [&](auto& v) {
     auto copy = v;
@@ -157,24 +162,20 @@ void SphSystem::rebuild_neighbours() {
   permute(fluid_.pressure_Pa);
   permute(fluid_.id);
   permute(shift_);
-  bins_.build(fluid_.position_m, walls_.position_m);
+  bins_.build(fluid_.position_m, none);
 
   const std::size_t nf = fluid_.size(), nw = walls_.size();
   const double r2max = list_radius_m_ * list_radius_m_;
   // Two passes per list: count, then fill in the fixed order of the cell scan.
-  auto build_list = [&](std::size_t count, const auto& position, bool want_fluid,
-                        bool want_wall, bool skip_self, std::vector<Index>& start,
+  auto build_list = [&](std::size_t count, const std::vector<Vec3>& from, const CellBins& bins,
+                        const std::vector<Vec3>& to, bool skip_self, std::vector<Index>& start,
                         std::vector<Index>& list) {
     start.assign(count + 1, 0);
     auto visit = [&](std::size_t i, auto&& emit) {
-      const Vec3& p = position(i);
-      bins_.for_each_near(p, [&](Index j) {
-        const bool j_fluid = static_cast<std::size_t>(j) < nf;
-        if (j_fluid ? !want_fluid : !want_wall) return;
+      const Vec3& p = from[i];
+      bins.for_each_near(p, [&](Index j) {
         if (skip_self && j == static_cast<Index>(i)) return;
-        const Vec3& q = j_fluid ? fluid_.position_m[j] : walls_.position_m[j - nf];
-        if (bins_.separation(p, q).squaredNorm() < r2max)
-          emit(j_fluid ? j : j - static_cast<Index>(nf));
+        if (bins_.separation(p, to[j]).squaredNorm() < r2max) emit(j);
       });
     };
     parallel_for(count, [&](std::size_t i) {
@@ -189,11 +190,11 @@ void SphSystem::rebuild_neighbours() {
       visit(i, [&](Index j) { list[k++] = j; });
     });
   };
-  auto fluid_pos = [&](std::size_t i) -> const Vec3& { return fluid_.position_m[i]; };
-  auto wall_pos = [&](std::size_t w) -> const Vec3& { return walls_.position_m[w]; };
-  build_list(nf, fluid_pos, true, false, true, ff_start_, ff_);
-  build_list(nf, fluid_pos, false, true, false, fw_start_, fw_);
-  build_list(nw, wall_pos, true, false, false, wf_start_, wf_);
+  const auto& xf = fluid_.position_m;
+  const auto& xw = walls_.position_m;
+  build_list(nf, xf, bins_, xf, true, ff_start_, ff_);
+  build_list(nf, xf, wall_bins_, xw, false, fw_start_, fw_);
+  build_list(nw, xw, bins_, xf, false, wf_start_, wf_);
   fluid_at_build_ = fluid_.position_m;
   wall_at_build_ = walls_.position_m;
 }
@@ -634,7 +635,7 @@ void SphSystem::restore(SphState s) {
   wall_power_W_ = s.wall_power_W;
   initial_mechanical_J_ = s.initial_mechanical_J;
   // The bins serve probes and the next rebuild; bin the restored positions as they were built.
-  bins_.build(fluid_at_build_, wall_at_build_);
+  bins_.build(fluid_at_build_, {});
   book_loads();
 }
 

@@ -101,7 +101,8 @@ class SphSystem {
   WallParticles walls_;
   std::vector<const geometry::Surface*> surfaces_;
   SphSettings settings_;
-  CellBins bins_;
+  CellBins bins_;       // fluid particles (as at the last rebuild)
+  CellBins wall_bins_;  // boundary particles
   double list_radius_m_ = 0.0;
   std::vector<Index> ff_start_, ff_, fw_start_, fw_, wf_start_, wf_;
   std::vector<Vec3> fluid_at_build_, wall_at_build_;
