@@ -162,11 +162,10 @@ std::vector<Snapshot> run_spin_up(int cells_per_radius, const std::vector<double
   // These fix the Reynolds number Ω R²/ν = 0.2 R/h (4 at R = 30 dp); the solution holds at any.
   st.eos.c0_m_s = (st.courant / st.viscous_coefficient) * kNu / st.h_m();
   const double omega = 0.1 * st.eos.c0_m_s / kR;
-  // Background pressure p_b = ρ (Ω R)², twice the centrifugal pressure at the shell, keeps the
-  // liquid in compression while it fills the gaps the square lattice leaves at the curved wall
-  // and spins up. More acts on the rotation through the particles' disorder: at
-  // p_b = 0.05 ρ c₀² = 5 ρ (Ω R)² the liquid ran 2.4 % (angular momentum) ahead of the shell.
-  st.eos.background_Pa = kRho * omega * omega * kR * kR;
+  // No background pressure: the liquid fills the lattice up to the shell (sph::build_lattice) and
+  // stays in compression under the centrifugal pressure. (A background pressure acts on the
+  // rotation through the particles' disorder: p_b = ρ (Ω R)² ran the liquid 0.8 % ahead of the
+  // shell, 5 ρ (Ω R)² 2.4 %.)
 
   geometry::DrumSpec spec;
   spec.inner_diameter_m = 2.0 * kR;

@@ -286,6 +286,16 @@ void members(A& a, S& f) {
   a.field("id", f.id);
 }
 template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, sph::WallGuardLoad>
+void members(A& a, S& g) {
+  a.field("surface", g.surface);
+  a.field("triangle", g.triangle);
+  a.field("weight", g.weight);
+  a.field("point_m", g.point_m);
+  a.field("wall_velocity_m_s", g.wall_velocity_m_s);
+  a.field("force_N", g.force_N);
+}
+template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, sph::SphState>
 void members(A& a, S& s) {
   a.field("fluid", s.fluid);
@@ -305,6 +315,8 @@ void members(A& a, S& s) {
   a.field("fluid_at_build", s.fluid_at_build);
   a.field("wall_at_build", s.wall_at_build);
   a.field("shift", s.shift);
+  a.field("guard", s.guard);
+  a.field("wall_corrections", s.wall_corrections);
   a.field("steps", s.steps);
   a.field("rebuilds", s.rebuilds);
   a.field("wall_work_J", s.wall_work_J);

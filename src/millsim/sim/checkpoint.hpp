@@ -28,7 +28,8 @@ namespace millsim::sim {
 // 2: the FE structure, the probes file and their schedules.
 // 3: the DEM-FEM contacts, the collision energy histogram, impact energies of wall contacts.
 // 4: the pulp (SPH fluid, boundary particles, neighbour lists) and its probes.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
+// 5: the pulp's no-penetration corrections of the last step and their count.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 5;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 

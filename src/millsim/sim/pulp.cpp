@@ -1,7 +1,9 @@
 #include "millsim/sim/pulp.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
@@ -142,6 +144,13 @@ std::size_t PulpModel::leaked() const {
   for (const Vec3& x : sph_->fluid().position_m)
     if (x[0] * x[0] + x[1] * x[1] > radius_m_ * radius_m_ || x[2] < 0.0 || x[2] > length_m_) ++n;
   return n;
+}
+
+double PulpModel::deepest_behind_wall_m() const {
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (const Vec3& x : sph_->fluid().position_m)
+    deepest = std::max({deepest, std::hypot(x[0], x[1]) - radius_m_, -x[2], x[2] - length_m_});
+  return deepest;
 }
 
 }  // namespace millsim::sim

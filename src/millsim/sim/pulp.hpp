@@ -40,6 +40,8 @@ class PulpModel {
   std::vector<double> probe_pressures_Pa(double angle_rad) const;
   // Pulp particles outside the drum's cylinder (radius, z range): they passed through a wall.
   std::size_t leaked() const;
+  // How far the deepest pulp particle is behind the drum's cylinder or end walls, m (≤ 0: none).
+  double deepest_behind_wall_m() const;
   // The walls as one triangle set in the lab frame, with the surface index per node (VTK).
   const std::vector<geometry::Surface>& surfaces() const { return surfaces_; }
 

@@ -1072,12 +1072,16 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["pulp_speed_of_sound_m_s"] = info_.pulp_c0_m_s;
     const std::size_t leaked = pulp->leaked();
     j["pulp_leaked"] = leaked;
+    j["pulp_behind_wall_max_m"] = std::max(pulp->deepest_behind_wall_m(), 0.0);
+    j["pulp_wall_corrections"] = sys.wall_corrections();
     if (leaked > 0)
       std::fprintf(stderr,
                    "millsim: warning: %zu of %zu pulp particles ended behind the mill's walls "
-                   "(pulp_leaked); the wall treatment does not hold them at this resolution "
-                   "(pulp.dp_m = %g m; see docs/theory.md sec. 13)\n",
-                   leaked, info_.pulp_particles, info_.pulp_dp_m);
+                   "(pulp_leaked), the deepest %.2g m = %.2g dp; the wall treatment does not "
+                   "hold them at this resolution (pulp.dp_m = %g m; see docs/theory.md sec. 13)\n",
+                   leaked, info_.pulp_particles, std::max(pulp->deepest_behind_wall_m(), 0.0),
+                   std::max(pulp->deepest_behind_wall_m(), 0.0) / info_.pulp_dp_m,
+                   info_.pulp_dp_m);
     j["pulp_max_speed_m_s"] = sys.max_speed_m_s();
     j["pulp_particle_steps_per_s"] = static_cast<double>(step - first_step) *
                                      static_cast<double>(info_.pulp_particles) /

@@ -1,5 +1,8 @@
 #include "millsim/spatial/closest_point.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace millsim::spatial {
 
 ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -36,6 +39,21 @@ ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3&
   const double denom = 1.0 / (va + vb + vc);
   const double v = vb * denom, w = vc * denom;
   return {a + ab * v + ac * w, Feature::face, 0, 0};
+}
+
+void SignedDistance::add(const Vec3& p, Index t, const Vec3& a, const Vec3& b, const Vec3& c,
+                         double tie) {
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const Vec3 q = closest_point_on_triangle(p, a, b, c).point;
+  const double dist = (p - q).norm();
+  const double cos = dist > tie ? (p - q).dot(n) / dist : 0.0;
+  if (dist < distance - tie || (dist <= distance + tie && std::abs(cos) > std::abs(cosine))) {
+    distance = std::min(dist, distance);
+    cosine = cos;
+    triangle = t;
+    point = q;  // ties share the closest point (an edge or vertex) to within `tie`
+    normal = n;
+  }
 }
 
 }  // namespace millsim::spatial

@@ -19,20 +19,17 @@ constexpr long long kMaxLatticePoints = 400'000'000;
 // Distances equal within this fraction of dp are ties between triangles sharing an edge or vertex.
 constexpr double kTieFraction = 1e-9;
 
-enum class Class : std::uint8_t { far, front_near, front, solid };
+// A lattice point in front of the nearest surface (signed distance > 0) is fluid, however close:
+// the points are a spacing apart whatever their class, so the fluid and the boundary particles
+// meet as the lattice does and the wall Adami's condition sees lies half way, on the surface.
+// (Leaving the points nearer than half a spacing empty, as on a face aligned with the lattice
+// where there are none, holed the fluid along a curved wall: in a mill at rest the liquid then
+// fell into the holes and moved at 0.2 m/s, with 100 times the kinetic energy it keeps now.)
+enum class Class : std::uint8_t { far, front, solid };
 
 struct Nearest {
   double signed_distance = std::numeric_limits<double>::infinity();
   Index surface = -1, triangle = -1;
-};
-
-// Signed distance of p to one surface's candidate triangles: the closest point decides the
-// distance; among triangles at (nearly) the same distance, the one seen most squarely from p
-// decides the sign, which is then right at edges and vertices of a closed, oriented mesh.
-struct SurfaceDistance {
-  double distance = std::numeric_limits<double>::infinity();
-  double cosine = 0.0;
-  Index triangle = -1;
 };
 
 }  // namespace
@@ -75,9 +72,10 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
     if (spec.periodic[d]) {
       n[d] = std::llround(cells);
       if (std::abs(cells - static_cast<double>(n[d])) > 1e-6 * cells)
-        throw Error(fmt::format("SPH lattice: periodic length {} m along axis {} is not a "
-                                "multiple of the spacing {} m",
-                                hi[d] - lo[d], d, dp));
+        throw Error(
+            fmt::format("SPH lattice: periodic length {} m along axis {} is not a "
+                        "multiple of the spacing {} m",
+                        hi[d] - lo[d], d, dp));
     } else {
       n[d] = std::max(1LL, static_cast<long long>(std::floor(cells)));
     }
@@ -105,33 +103,20 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
     const long long j = (static_cast<long long>(idx) / n[0]) % n[1];
     const long long k = static_cast<long long>(idx) / (n[0] * n[1]);
     const Vec3 p = point(i, j, k);
-    std::vector<SurfaceDistance> best(surfaces.size());
+    std::vector<spatial::SignedDistance> best(surfaces.size());
     if (!mesh_ptrs.empty()) {
       const auto [first, last] = grid.candidates(p);
       for (const auto* r = first; r != last; ++r) {
         const auto& m = meshes[r->surface];
         const auto& t = m.triangles[r->triangle];
-        const Vec3& a = m.nodes_m[t[0]];
-        const Vec3& b = m.nodes_m[t[1]];
-        const Vec3& c = m.nodes_m[t[2]];
-        const Vec3 normal = (b - a).cross(c - a).normalized();
-        const Vec3 q = spatial::closest_point_on_triangle(p, a, b, c).point;
-        const double dist = (p - q).norm();
-        if (dist > reach) continue;
-        const double cosine = dist > tie ? (p - q).dot(normal) / dist : 0.0;
-        auto& cur = best[r->surface];
-        if (dist < cur.distance - tie ||
-            (dist <= cur.distance + tie && std::abs(cosine) > std::abs(cur.cosine))) {
-          cur.distance = std::min(dist, cur.distance);
-          cur.cosine = cosine;
-          cur.triangle = r->triangle;
-        }
+        best[r->surface].add(p, r->triangle, m.nodes_m[t[0]], m.nodes_m[t[1]], m.nodes_m[t[2]],
+                             tie);
       }
     }
     Nearest nr;
     for (std::size_t s = 0; s < best.size(); ++s) {
-      if (best[s].triangle < 0) continue;
-      const double sd = best[s].cosine > 0.0 ? best[s].distance : -best[s].distance;
+      if (best[s].triangle < 0 || best[s].distance > reach) continue;
+      const double sd = best[s].value();
       if (sd < nr.signed_distance) nr = Nearest{sd, static_cast<Index>(s), best[s].triangle};
     }
     nearest[idx] = nr;
@@ -140,7 +125,7 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
     } else if (nr.signed_distance <= 0.0) {
       cls[idx] = Class::solid;
     } else {
-      cls[idx] = nr.signed_distance >= 0.5 * dp * (1.0 - 1e-6) ? Class::front : Class::front_near;
+      cls[idx] = Class::front;
     }
   });
 
@@ -156,9 +141,10 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
   };
   const long long seed = index_of(spec.seed_m);
   if (seed < 0 || cls[seed] == Class::solid)
-    throw Error(fmt::format("SPH lattice: the seed point ({:.4g}, {:.4g}, {:.4g}) m is not inside "
-                            "the fluid region enclosed by the walls",
-                            spec.seed_m[0], spec.seed_m[1], spec.seed_m[2]));
+    throw Error(
+        fmt::format("SPH lattice: the seed point ({:.4g}, {:.4g}, {:.4g}) m is not inside "
+                    "the fluid region enclosed by the walls",
+                    spec.seed_m[0], spec.seed_m[1], spec.seed_m[2]));
   std::vector<std::uint8_t> reached(static_cast<std::size_t>(total), 0);
   std::deque<long long> queue{seed};
   reached[seed] = 1;
@@ -193,7 +179,7 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
     const long long i = idx % n[0], j = (idx / n[0]) % n[1], k = idx / (n[0] * n[1]);
     const Vec3 p = point(i, j, k);
     if (reached[idx]) {
-      if (cls[idx] == Class::front || cls[idx] == Class::far) out.fluid_points_m.push_back(p);
+      out.fluid_points_m.push_back(p);  // reached points are never solid
       continue;
     }
     const Nearest& nr = nearest[idx];
@@ -224,17 +210,37 @@ std::vector<Vec3> fill_to_volume(const std::vector<Vec3>& points_m, double cell_
                             volume, cell_volume));
   const auto count = static_cast<std::size_t>(count_d);
   if (count > points_m.size())
-    throw Error(fmt::format("SPH fill: the volume {:.4g} m³ is more than the fluid region "
-                            "holds ({:.4g} m³)",
-                            volume, static_cast<double>(points_m.size()) * cell_volume));
+    throw Error(
+        fmt::format("SPH fill: the volume {:.4g} m³ is more than the fluid region "
+                    "holds ({:.4g} m³)",
+                    volume, static_cast<double>(points_m.size()) * cell_volume));
   const Vec3 down = gravity_m_s2.norm() > 0.0 ? gravity_m_s2.normalized() : Vec3(0.0, -1.0, 0.0);
   std::vector<std::size_t> order(points_m.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  // Lowest first; ties (one lattice level) in lattice order, so the fill is reproducible.
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return points_m[a].dot(down) > points_m[b].dot(down);
-  });
-  order.resize(count);
+  // Lowest first; within a lattice level in lattice order, so the fill is reproducible.
+  auto depth = [&](std::size_t i) { return points_m[i].dot(down); };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return depth(a) > depth(b); });
+  // The level the count ends in is filled partly: its points are taken evenly spread over it (in
+  // lattice order, every M/K-th of its M points for the K still wanted), not the first K of
+  // them, which would leave a step of one spacing in the free surface for the liquid to slosh
+  // from.
+  // Points of one level have the same depth to round-off; levels lie a spacing apart.
+  const double level_tolerance = 1e-9;  // m
+  std::size_t first = count, last = count;
+  while (first > 0 &&
+         std::abs(depth(order[first - 1]) - depth(order[count - 1])) <= level_tolerance)
+    --first;
+  if (count < order.size())
+    while (last < order.size() &&
+           std::abs(depth(order[last]) - depth(order[count - 1])) <= level_tolerance)
+      ++last;
+  std::vector<std::size_t> chosen(order.begin(),
+                                  order.begin() + static_cast<std::ptrdiff_t>(first));
+  const std::size_t level = last - first, wanted = count - first;
+  for (std::size_t m = 0; m < level; ++m)
+    if ((m + 1) * wanted / level > m * wanted / level) chosen.push_back(order[first + m]);
+  order = std::move(chosen);
   std::sort(order.begin(), order.end());
   std::vector<Vec3> out;
   out.reserve(count);

@@ -26,7 +26,7 @@ struct LatticeSpec {
 };
 
 struct Lattice {
-  // Points of the fluid region (connected to the seed, at least dp/2 in front of every surface),
+  // Points of the fluid region (connected to the seed, in front of every surface),
   // in lattice order.
   std::vector<Vec3> fluid_points_m;
   WallParticles walls;
@@ -43,7 +43,8 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
                       const LatticeSpec& spec);
 
 // The points below a level, chosen lowest first along gravity, that fill the given volume
-// (count = round(volume / cell volume)); throws millsim::Error when the region is too small.
+// (count = round(volume / cell volume)), the last, partly filled level evenly spread; throws
+// millsim::Error when the region is too small.
 std::vector<Vec3> fill_to_volume(const std::vector<Vec3>& points_m, double cell_volume,
                                  double volume, const Vec3& gravity_m_s2);
 

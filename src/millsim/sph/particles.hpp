@@ -46,7 +46,8 @@ struct WallParticles {
   std::vector<double> volume;                 // m³ (m² per unit depth in 2-D)
   // Kinematics from the surface, and the state extrapolated from the fluid, of this step.
   std::vector<Vec3> position_m, velocity_m_s, acceleration_m_s2;
-  std::vector<Vec3> no_slip_velocity_m_s;  // 2 v_w − ṽ (Adami et al. 2012, eq. 23)
+  std::vector<Vec3> face_velocity_m_s;  // of the surface point the particle hangs from, Σ λ v_i
+  std::vector<Vec3> no_slip_velocity_m_s;  // 2 v_w − ṽ (Adami et al. 2012, eq. 23), v_w the face's
   std::vector<double> pressure_Pa, density_kg_m3;
   std::vector<Vec3> force_N;  // of the fluid on the particle, last evaluation
 
@@ -60,6 +61,7 @@ struct WallParticles {
     position_m.push_back(x);
     velocity_m_s.push_back(Vec3::Zero());
     acceleration_m_s2.push_back(Vec3::Zero());
+    face_velocity_m_s.push_back(Vec3::Zero());
     no_slip_velocity_m_s.push_back(Vec3::Zero());
     pressure_Pa.push_back(0.0);
     density_kg_m3.push_back(0.0);

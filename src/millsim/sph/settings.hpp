@@ -26,6 +26,9 @@ struct SphSettings {
   double viscosity_Pa_s = 1e-3;  // laminar (Morris, Fox & Zhu 1997)
   double alpha = 0.01;           // artificial viscosity (Monaghan 1992), for stability only
   bool no_slip = true;           // walls: no-slip (Adami et al. 2012) or free-slip for viscosity
+  // A fluid particle found deeper than this fraction of dp behind a wall is put back on it
+  // (SphSystem: no penetration); negative: never.
+  double penetration_limit = 0.5;
   DensityDiffusion diffusion = DensityDiffusion::molteni;
   double delta = 0.1;  // δ of the density diffusion term
   bool shifting = false;              // particle shifting (Skillen et al. 2013 form)

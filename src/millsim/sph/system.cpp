@@ -7,6 +7,7 @@
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/spatial/closest_point.hpp"
 
 namespace millsim::sph {
 
@@ -21,6 +22,13 @@ namespace {
 constexpr double kEta2Fraction = 0.01;
 constexpr double kDefaultFreeSurface2D = 1.5;  // ∇·r below which a particle is at the surface
 constexpr double kDefaultFreeSurface3D = 2.4;
+// No-penetration condition: the triangles a fluid particle may be behind are those of the
+// boundary particles within this many spacings (a point just behind a face has boundary
+// particles of its triangle within √3/2 dp, the half diagonal of a lattice cell).
+constexpr double kGuardReachFraction = 1.0;
+constexpr int kGuardMaxTriangles = 32;
+// Distances equal within this fraction of dp are ties between triangles sharing an edge or vertex.
+constexpr double kTieFractionOfSpacing = 1e-9;
 
 // Fourtakas et al. (2019), eq. 10: the density difference of the hydrostatic pressure field
 // between b and a, for the diffusion term to leave alone. Over a kernel support it is, to first
@@ -50,8 +58,7 @@ SphSystem::SphSystem(Fluid fluid, WallParticles walls,
   if (!(settings_.eos.c0_m_s > 0.0)) throw Error("SPH: speed of sound must be positive");
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const Index s = walls_.surface[w];
-    if (s < 0 || static_cast<std::size_t>(s) >= surfaces_.size() ||
-        walls_.triangle[w] < 0 ||
+    if (s < 0 || static_cast<std::size_t>(s) >= surfaces_.size() || walls_.triangle[w] < 0 ||
         static_cast<std::size_t>(walls_.triangle[w]) >= surfaces_[s]->triangles.size())
       throw Error("SPH: a boundary particle refers to a surface or triangle that does not exist");
   }
@@ -107,9 +114,11 @@ void SphSystem::update_wall_kinematics(double dt_s) {
     const Vec3 n_dot = (m_dot - n * n.dot(m_dot)) / mn;
     const double d = walls_.offset_m[w];
     walls_.position_m[w] = lam[0] * xa + lam[1] * xb + lam[2] * xc + d * n;
-    const Vec3 v = lam[0] * va + lam[1] * vb + lam[2] * vc + d * n_dot;
-    walls_.acceleration_m_s2[w] = dt_s > 0.0 ? Vec3((v - walls_.velocity_m_s[w]) / dt_s)
-                                             : Vec3(Vec3::Zero());
+    const Vec3 v_face = lam[0] * va + lam[1] * vb + lam[2] * vc;
+    walls_.face_velocity_m_s[w] = v_face;
+    const Vec3 v = v_face + d * n_dot;
+    walls_.acceleration_m_s2[w] =
+        dt_s > 0.0 ? Vec3((v - walls_.velocity_m_s[w]) / dt_s) : Vec3(Vec3::Zero());
     walls_.velocity_m_s[w] = v;
   });
 }
@@ -127,6 +136,111 @@ bool SphSystem::needs_rebuild() const {
   return false;
 }
 
+// No penetration. The boundary particles' pressure keeps the fluid off a wall only as far as
+// the fluid presses on it: where the pressure is near zero (the contact line of a free surface
+// on a wall, the wake of a lifter) a particle pressed by gravity or its own inertia can drift
+// into the wall. After each drift, every fluid particle with boundary particles within a spacing
+// is tested against their triangles by its signed distance to each surface (closest point, sign
+// from the most squarely seen triangle, as the lattice classifies its points); one found behind a
+// surface is put back on it and its velocity into the wall, relative to the wall, is removed (a
+// perfectly inelastic impact with the wall). The wall takes the momentum the particle lost as a
+// force over the step at the contact point, so fluid and walls still exchange momentum exactly;
+// the kinetic energy lost appears in the energy ledger as dissipation. The count of corrections is
+// kept (wall_corrections()) as a measure of how often the pressure alone did not hold the wall.
+void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
+  const std::size_t nf = fluid_.size();
+  if (walls_.size() == 0 || nf == 0 || settings_.penetration_limit < 0.0) {
+    guard_.clear();
+    return;
+  }
+  const double dp = settings_.dp_m;
+  const double reach2 = kGuardReachFraction * kGuardReachFraction * dp * dp;
+  const double tie = kTieFractionOfSpacing * dp;
+  const double depth_limit = settings_.penetration_limit * dp;
+  const bool planar = settings_.dimension == 2;
+  Fluid& f = fluid_;
+  const WallParticles& wp = walls_;
+  guarded_.assign(nf, 0);
+  guard_scratch_.resize(nf);
+  parallel_for(nf, [&](std::size_t a) {
+    Vec3& x = f.position_m[a];
+    // The triangles of the boundary particles within reach, each with the image of x next to it
+    // (periodic domains).
+    struct Candidate {
+      Index surface, triangle;
+      Vec3 image;
+    };
+    std::array<Candidate, kGuardMaxTriangles> cand;
+    int nc = 0;
+    for (Index k = fw_start_[a]; k < fw_start_[a + 1] && nc < kGuardMaxTriangles; ++k) {
+      const Index w = fw_[k];
+      const Vec3 r = bins_.separation(x, wp.position_m[w]);
+      if (r.squaredNorm() > reach2) continue;
+      const Index s = wp.surface[w], t = wp.triangle[w];
+      bool seen = false;
+      for (int c = 0; c < nc && !seen; ++c) seen = cand[c].surface == s && cand[c].triangle == t;
+      if (!seen) cand[nc++] = Candidate{s, t, Vec3(wp.position_m[w] + r)};
+    }
+    if (nc == 0) return;
+    // The deepest signed distance over the surfaces met.
+    spatial::SignedDistance deepest;
+    Index deepest_surface = -1;
+    Vec3 deepest_image = x;
+    for (int c = 0; c < nc; ++c) {
+      bool done = false;  // this surface was measured already
+      for (int e = 0; e < c && !done; ++e) done = cand[e].surface == cand[c].surface;
+      if (done) continue;
+      const auto& surf = *surfaces_[cand[c].surface];
+      spatial::SignedDistance sd;
+      for (int e = c; e < nc; ++e) {
+        if (cand[e].surface != cand[c].surface) continue;
+        const auto& tri = surf.triangles[cand[e].triangle];
+        sd.add(cand[e].image, cand[e].triangle, surf.nodes_m[tri[0]], surf.nodes_m[tri[1]],
+               surf.nodes_m[tri[2]], tie);
+      }
+      if (deepest_surface < 0 || sd.value() < deepest.value()) {
+        deepest = sd;
+        deepest_surface = cand[c].surface;
+        deepest_image = cand[c].image;
+      }
+    }
+    if (!(deepest.value() < -depth_limit)) return;
+    const auto& surf = *surfaces_[deepest_surface];
+    const auto& tri = surf.triangles[deepest.triangle];
+    const Vec3 &n0 = surf.nodes_m[tri[0]], &n1 = surf.nodes_m[tri[1]], &n2 = surf.nodes_m[tri[2]];
+    Vec3 n = deepest.normal;
+    if (planar) {
+      n[2] = 0.0;
+      n.normalize();
+    }
+    // Back to the limit depth along the normal.
+    x += (-depth_limit - deepest.value()) * n;
+    if (planar) x[2] = deepest_image[2];
+    bins_.wrap(x);
+    // The wall's velocity at the contact point, from the barycentric coordinates of the point.
+    const Vec3 e1 = n1 - n0, e2 = n2 - n0, rq = deepest.point - n0;
+    const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+    const double r1 = rq.dot(e1), r2 = rq.dot(e2), det = d11 * d22 - d12 * d12;
+    const double l1 = (d22 * r1 - d12 * r2) / det, l2 = (d11 * r2 - d12 * r1) / det;
+    const Vec3 lambda(1.0 - l1 - l2, l1, l2);
+    const Vec3 v_wall = lambda[0] * surf.velocities_m_s[tri[0]] +
+                        lambda[1] * surf.velocities_m_s[tri[1]] +
+                        lambda[2] * surf.velocities_m_s[tri[2]];
+    const double vn = (f.velocity_m_s[a] - v_wall).dot(n);
+    Vec3 dv = Vec3::Zero();
+    if (vn < 0.0) dv = -vn * n;
+    f.velocity_m_s[a] += dv;
+    guarded_[a] = 1;
+    guard_scratch_[a] =
+        WallGuardLoad{deepest_surface, deepest.triangle, lambda,
+                      deepest.point,   v_wall,           Vec3(-f.mass_kg[a] * dv / dt_s)};
+  });
+  guard_.clear();
+  for (std::size_t a = 0; a < nf; ++a)
+    if (guarded_[a]) guard_.push_back(guard_scratch_[a]);
+  wall_corrections_ += static_cast<long long>(guard_.size());
+}
+
 void SphSystem::rebuild_neighbours() {
   ++rebuilds_;
   auto report_outside = [&](Index outside) {
@@ -139,8 +253,8 @@ void SphSystem::rebuild_neighbours() {
         "it passed through a wall or the flow became unstable; reduce the time step "
         "(pulp.courant) or refine the spacing (pulp.dp_m)",
         is_fluid ? "pulp" : "boundary",
-        is_fluid ? fluid_.id[outside] : outside - static_cast<Index>(fluid_.size()), steps_,
-        p[0], p[1], p[2]));
+        is_fluid ? fluid_.id[outside] : outside - static_cast<Index>(fluid_.size()), steps_, p[0],
+        p[1], p[2]));
   };
   // Fluid and boundary particles in separate bins: a pair list scans only the kind it wants.
   // The fluid is sorted by cell for memory locality, then binned again in that order.
@@ -336,10 +450,13 @@ void SphSystem::forces_with(const K& kernel) {
       // Wall suction would glue the fluid to the wall (tensile instability): p_w ≥ 0.
       const double p = (sum_p + (g - wp.acceleration_m_s2[w]).dot(sum_rho_r)) / sum_w;
       wp.pressure_Pa[w] = std::max(p, 0.0);
-      wp.no_slip_velocity_m_s[w] = 2.0 * wp.velocity_m_s[w] - sum_v / sum_w;
+      // The fluid's velocity mirrored about the wall: v_w is the wall's velocity at the surface,
+      // not the particle's own (it hangs a depth d behind a turning surface and moves at
+      // Ω (R + |d|)): with that, a drum's no-slip wall ran the liquid up to 2 % ahead of the shell.
+      wp.no_slip_velocity_m_s[w] = 2.0 * wp.face_velocity_m_s[w] - sum_v / sum_w;
     } else {
       wp.pressure_Pa[w] = eos.background_Pa;
-      wp.no_slip_velocity_m_s[w] = wp.velocity_m_s[w];
+      wp.no_slip_velocity_m_s[w] = wp.face_velocity_m_s[w];
     }
     const double rho_w = eos.density(wp.pressure_Pa[w]);
     wp.density_kg_m3[w] = rho_w;
@@ -359,8 +476,7 @@ void SphSystem::forces_with(const K& kernel) {
     const double vr = (f.velocity_m_s[a] - wp.velocity_m_s[w]).dot(r);
     if (vr < 0.0 && alpha > 0.0) {
       const double mu_ab = h * vr / (r2 + eta2);
-      const double pi_ab =
-          -alpha * c0 * mu_ab / (0.5 * (f.density_kg_m3[a] + wp.density_kg_m3[w]));
+      const double pi_ab = -alpha * c0 * mu_ab / (0.5 * (f.density_kg_m3[a] + wp.density_kg_m3[w]));
       acc -= (m_w * pi_ab * F) * r;
     }
     if (no_slip && two_mu > 0.0) {
@@ -421,8 +537,8 @@ void SphSystem::forces_with(const K& kernel) {
       const double r2 = r.squaredNorm();
       if (r2 >= support2) continue;
       const double F = kernel.gradient_factor(std::sqrt(r2));
-      force -= f.mass_kg[a] * wall_pair(static_cast<std::size_t>(a), static_cast<Index>(w), r,
-                                        r2, F);
+      force -=
+          f.mass_kg[a] * wall_pair(static_cast<std::size_t>(a), static_cast<Index>(w), r, r2, F);
     }
     wp.force_N[w] = force;
   });
@@ -441,6 +557,13 @@ void SphSystem::book_loads() {
     const Vec3& x = walls_.position_m[w];
     loads_[s].torque_z_Nm += x[0] * F[1] - x[1] * F[0];
     power -= F.dot(walls_.velocity_m_s[w]);
+  }
+  for (const WallGuardLoad& g : guard_) {
+    const auto& t = surfaces_[g.surface]->triangles[g.triangle];
+    for (int i = 0; i < 3; ++i) node_forces_[g.surface][t[i]] += g.weight[i] * g.force_N;
+    loads_[g.surface].force_N += g.force_N;
+    loads_[g.surface].torque_z_Nm += g.point_m[0] * g.force_N[1] - g.point_m[1] * g.force_N[0];
+    power -= g.force_N.dot(g.wall_velocity_m_s);
   }
   wall_power_W_ = power;
 }
@@ -461,6 +584,7 @@ void SphSystem::step(double dt_s) {
   });
   const double power_before = wall_power_W_;
   update_wall_kinematics(dt_s);
+  keep_fluid_in_front_of_walls(dt_s);
   if (needs_rebuild()) rebuild_neighbours();
   density_rates();
   parallel_for(nf, [&](std::size_t a) { f.density_kg_m3[a] += dt_s * f.density_rate[a]; });
@@ -596,6 +720,8 @@ SphState SphSystem::state() const {
   s.fluid_at_build = fluid_at_build_;
   s.wall_at_build = wall_at_build_;
   s.shift = shift_;
+  s.guard = guard_;
+  s.wall_corrections = wall_corrections_;
   s.steps = steps_;
   s.rebuilds = rebuilds_;
   s.wall_work_J = wall_work_J_;
@@ -609,9 +735,10 @@ void SphSystem::restore(SphState s) {
   if (s.fluid.size() != nf || s.wall_position.size() != nw || s.ff_start.size() != nf + 1 ||
       s.fw_start.size() != nf + 1 || s.wf_start.size() != nw + 1 || s.shift.size() != nf ||
       s.fluid_at_build.size() != nf || s.wall_at_build.size() != nw)
-    throw Error(fmt::format("checkpoint does not fit this scenario: it holds {} pulp and {} "
-                            "boundary particles, the scenario builds {} and {}",
-                            s.fluid.size(), s.wall_position.size(), nf, nw));
+    throw Error(
+        fmt::format("checkpoint does not fit this scenario: it holds {} pulp and {} "
+                    "boundary particles, the scenario builds {} and {}",
+                    s.fluid.size(), s.wall_position.size(), nf, nw));
   fluid_ = std::move(s.fluid);
   walls_.position_m = std::move(s.wall_position);
   walls_.velocity_m_s = std::move(s.wall_velocity);
@@ -629,6 +756,15 @@ void SphSystem::restore(SphState s) {
   fluid_at_build_ = std::move(s.fluid_at_build);
   wall_at_build_ = std::move(s.wall_at_build);
   shift_ = std::move(s.shift);
+  for (const WallGuardLoad& g : s.guard)
+    if (g.surface < 0 || static_cast<std::size_t>(g.surface) >= surfaces_.size() ||
+        g.triangle < 0 ||
+        static_cast<std::size_t>(g.triangle) >= surfaces_[g.surface]->triangles.size())
+      throw Error(
+          "checkpoint does not fit this scenario: a wall correction refers to a surface "
+          "or triangle that does not exist");
+  guard_ = std::move(s.guard);
+  wall_corrections_ = s.wall_corrections;
   steps_ = s.steps;
   rebuilds_ = s.rebuilds;
   wall_work_J_ = s.wall_work_J;

@@ -1,9 +1,10 @@
 // The SPH pulp: weakly compressible SPH (continuity equation with δ-SPH density diffusion, Tait
 // equation of state, laminar plus artificial viscosity, optional particle shifting) advanced by a
-// kick-drift-kick integrator (velocity Verlet, density advanced like a position), with walls given as triangle Surfaces carried into
-// the fluid by attached boundary particles (Adami, Hu & Adams 2012). Each fluid and boundary
-// particle gathers its own neighbours in a fixed order, so results do not depend on the number
-// of threads. The fluid's force on every surface node is returned for torque and couplings.
+// kick-drift-kick integrator (velocity Verlet, density advanced like a position), with walls given
+// as triangle Surfaces carried into the fluid by attached boundary particles (Adami, Hu & Adams
+// 2012). Each fluid and boundary particle gathers its own neighbours in a fixed order, so results
+// do not depend on the number of threads. The fluid's force on every surface node is returned for
+// torque and couplings.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,17 @@ struct SphEnergy {
   double dissipated_J = 0.0;
 };
 
+// The wall's share of one no-penetration correction of the last step: a fluid particle found
+// behind a surface was put back on it and lost its velocity into the wall; the wall takes the
+// momentum as a force over the step, applied at the contact point.
+struct WallGuardLoad {
+  Index surface = -1, triangle = -1;
+  Vec3 weight = Vec3::Zero();  // barycentric coordinates of the point on the triangle
+  Vec3 point_m = Vec3::Zero();
+  Vec3 wall_velocity_m_s = Vec3::Zero();
+  Vec3 force_N = Vec3::Zero();
+};
+
 // Everything an SphSystem carries from one step to the next (checkpoints): restoring it into a
 // system built from the same scenario continues the run bit for bit.
 struct SphState {
@@ -41,7 +53,8 @@ struct SphState {
   std::vector<Index> ff_start, ff, fw_start, fw, wf_start, wf;
   std::vector<Vec3> fluid_at_build, wall_at_build;
   std::vector<Vec3> shift;
-  long long steps = 0, rebuilds = 0;
+  std::vector<WallGuardLoad> guard;
+  long long steps = 0, rebuilds = 0, wall_corrections = 0;
   double wall_work_J = 0.0, wall_power_W = 0.0, initial_mechanical_J = 0.0;
 };
 
@@ -52,8 +65,8 @@ class SphSystem {
   SphSystem(Fluid fluid, WallParticles walls, std::vector<const geometry::Surface*> surfaces,
             SphSettings settings);
 
-  void initialise();         // wall kinematics, neighbour lists and the first evaluation
-  void step(double dt_s);    // one kick-drift-kick step
+  void initialise();       // wall kinematics, neighbour lists and the first evaluation
+  void step(double dt_s);  // one kick-drift-kick step
 
   // The largest stable step for flow speeds up to v_expected: the minimum of the acoustic,
   // viscous and (gravity) force limits.
@@ -66,6 +79,10 @@ class SphSystem {
   long long steps() const { return steps_; }
   long long neighbour_rebuilds() const { return rebuilds_; }
   std::size_t neighbour_pairs() const { return ff_.size() + fw_.size(); }
+  // Fluid particles put back in front of a wall by the no-penetration condition, since the start.
+  long long wall_corrections() const { return wall_corrections_; }
+  // The corrections of the last step, in fluid particle order; their forces are in the loads.
+  const std::vector<WallGuardLoad>& last_wall_corrections() const { return guard_; }
 
   // Load of the fluid on each surface, and on each of its nodes (the boundary particles' forces
   // spread by their barycentric weights), last evaluation.
@@ -88,6 +105,7 @@ class SphSystem {
   void update_wall_kinematics(double dt_s);
   bool needs_rebuild() const;
   void rebuild_neighbours();
+  void keep_fluid_in_front_of_walls(double dt_s);
   void density_rates();
   void forces();
   template <class K>
@@ -110,9 +128,12 @@ class SphSystem {
   // Derived per-particle quotients of the current evaluation (not state: recomputed each time).
   std::vector<double> volume_, inverse_density_, pressure_over_rho2_;
   std::vector<double> wall_mass_, wall_pressure_over_rho2_, wall_inverse_density_;
+  std::vector<WallGuardLoad> guard_;   // corrections of the last step
+  std::vector<std::uint8_t> guarded_;  // per fluid particle, this step (scratch)
+  std::vector<WallGuardLoad> guard_scratch_;
   std::vector<SurfaceLoad> loads_;
   std::vector<std::vector<Vec3>> node_forces_;
-  long long steps_ = 0, rebuilds_ = 0;
+  long long steps_ = 0, rebuilds_ = 0, wall_corrections_ = 0;
   double wall_work_J_ = 0.0, wall_power_W_ = 0.0, initial_mechanical_J_ = 0.0;
 };
 

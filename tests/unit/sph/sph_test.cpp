@@ -2,6 +2,7 @@
 // the conservation and thread independence of the system on small cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -103,6 +104,16 @@ TEST(SphLattice, BoxHoldsItsCellsAndWallLayers) {
   const auto filled = fill_to_volume(l.fluid_points_m, l.cell_volume, 0.1 * 0.02, Vec3(0, -9.8, 0));
   ASSERT_EQ(filled.size(), 20u);
   for (const Vec3& p : filled) EXPECT_LT(p[1], 0.02);
+  // A level filled in part takes its points evenly spread: 25 points are the two lowest rows and
+  // every second point of the third, not its first five (a step in the free surface).
+  const auto part = fill_to_volume(l.fluid_points_m, l.cell_volume, 0.1 * 0.025, Vec3(0, -9.8, 0));
+  ASSERT_EQ(part.size(), 25u);
+  std::vector<double> third;
+  for (const Vec3& p : part)
+    if (p[1] > 0.02) third.push_back(p[0]);
+  ASSERT_EQ(third.size(), 5u);
+  std::sort(third.begin(), third.end());
+  for (std::size_t i = 1; i < third.size(); ++i) EXPECT_NEAR(third[i] - third[i - 1], 0.02, 1e-12);
   EXPECT_THROW(fill_to_volume(l.fluid_points_m, l.cell_volume, 1.0, Vec3(0, -9.8, 0)), Error);
   // A seed outside the walls is refused.
   ls.seed_m = Vec3(0.5, 0.025, 0.0);
@@ -179,6 +190,54 @@ TEST(SphSystem, ResultsIndependentOfThreadsAndRestoreContinuesBitForBit) {
   for (int s = 30; s < 60; ++s) resumed.step(1e-4);
   EXPECT_EQ(resumed.state().fluid.position_m, one.fluid.position_m);
   EXPECT_EQ(resumed.state().fluid.velocity_m_s, one.fluid.velocity_m_s);
+}
+
+// No penetration (docs/theory.md §13): a particle found 0.8 dp behind the floor of a tank, moving
+// into it, is put back to the limit depth with its velocity into the wall removed, and the
+// momentum it lost goes to the wall: over the kick-drift-kick step the fluid's momentum changes by
+// −½Δt (L_n + L_n+1) for the boundary particles' loads L plus the correction's impulse, exactly.
+TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
+  const geometry::Surface box =
+      test::box_surface(Vec3(0.0, 0.0, -0.05), Vec3(0.1, 0.05, 0.05), "box");
+  LatticeSpec ls;
+  ls.dp_m = 0.01;
+  ls.dimension = 2;
+  ls.wall_depth_m = 0.03;
+  ls.seed_m = Vec3(0.05, 0.025, 0.0);
+  const Lattice l = build_lattice({&box}, ls);
+  SphSettings st;
+  st.dimension = 2;
+  st.dp_m = 0.01;
+  st.eos.c0_m_s = 10.0;
+  st.gravity_m_s2 = Vec3::Zero();
+  st.domain_lower_m = Vec3(-0.05, -0.05, -0.05);
+  st.domain_upper_m = Vec3(0.15, 0.1, 0.05);
+  ASSERT_DOUBLE_EQ(st.penetration_limit, 0.5);
+  Fluid f = test::uniform_fluid(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
+  std::size_t k = 0;  // a particle of the bottom row, away from the side walls
+  for (std::size_t a = 0; a < f.size(); ++a)
+    if (std::abs(f.position_m[a][0] - 0.045) < 1e-9 && f.position_m[a][1] < 0.01) k = a;
+  f.position_m[k][1] = -0.008;
+  f.velocity_m_s[k] = Vec3(0.1, -0.2, 0.0);
+  SphSystem sys(std::move(f), l.walls, {&box}, st);
+  sys.initialise();
+  auto load = [&] { return sys.surface_loads()[0].force_N; };
+  const Vec3 p0 = sys.total_momentum(), l0 = load();
+  const double dt = 1e-5;
+  sys.step(dt);
+  ASSERT_EQ(sys.wall_corrections(), 1);
+  ASSERT_EQ(sys.last_wall_corrections().size(), 1u);
+  const WallGuardLoad& g = sys.last_wall_corrections()[0];
+  std::size_t moved = 0;
+  for (std::size_t a = 0; a < sys.fluid().size(); ++a)
+    if (sys.fluid().id[a] == static_cast<std::int64_t>(k)) moved = a;
+  EXPECT_NEAR(sys.fluid().position_m[moved][1], -0.5 * st.dp_m, 1e-12);
+  // The impulse is the particle's velocity into the floor, taken by the floor (downwards).
+  EXPECT_LT(g.force_N[1], 0.0);
+  EXPECT_NEAR(g.force_N[0], 0.0, 1e-12 * std::abs(g.force_N[1]));
+  const Vec3 l1_sph = load() - g.force_N;
+  const Vec3 expected = p0 - 0.5 * dt * (l0 + l1_sph) - dt * g.force_N;
+  EXPECT_LT((sys.total_momentum() - expected).norm(), 1e-12 * (dt * g.force_N).norm());
 }
 
 TEST(SphSystem, NonFiniteStateStopsWithDiagnosis) {
