@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -17,6 +18,7 @@
 #include "millsim/sim/postprocess.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
+#include "millsim/sim/verification.hpp"
 
 namespace {
 
@@ -75,18 +77,21 @@ void print_info(const millsim::sim::Simulation& sim) {
   }
   if (sim.has_pulp()) {
     const auto& ps = sim.pulp().system().settings();
-    fmt::print("pulp                {} particles, {:.4g} kg, {:.4g} L ({:.1f} % of the free {:.4g} L), "
-               "{} boundary particles\n",
-               i.pulp_particles, i.pulp_mass_kg, 1e3 * i.pulp_volume_m3,
-               100.0 * i.pulp_volume_m3 / i.pulp_free_volume_m3, 1e3 * i.pulp_free_volume_m3,
-               i.pulp_wall_particles);
-    fmt::print("pulp model          dp = {:.4g} m, h = {:.4g} m ({}), rho0 = {:.4g} kg/m3, "
-               "mu = {:.3g} Pa s, c0 = {:.4g} m/s\n",
-               i.pulp_dp_m, i.pulp_h_m, millsim::sph::kernel_name(ps.kernel), ps.eos.rho0_kg_m3,
-               ps.viscosity_Pa_s, i.pulp_c0_m_s);
-    fmt::print("pulp time step      {:.3g} s (acoustic, viscous and gravity limits; flow speed "
-               "up to {:.3g} m/s expected)\n",
-               i.pulp_dt_s, sim.pulp().expected_speed_m_s());
+    fmt::print(
+        "pulp                {} particles, {:.4g} kg, {:.4g} L ({:.1f} % of the free {:.4g} L), "
+        "{} boundary particles\n",
+        i.pulp_particles, i.pulp_mass_kg, 1e3 * i.pulp_volume_m3,
+        100.0 * i.pulp_volume_m3 / i.pulp_free_volume_m3, 1e3 * i.pulp_free_volume_m3,
+        i.pulp_wall_particles);
+    fmt::print(
+        "pulp model          dp = {:.4g} m, h = {:.4g} m ({}), rho0 = {:.4g} kg/m3, "
+        "mu = {:.3g} Pa s, c0 = {:.4g} m/s\n",
+        i.pulp_dp_m, i.pulp_h_m, millsim::sph::kernel_name(ps.kernel), ps.eos.rho0_kg_m3,
+        ps.viscosity_Pa_s, i.pulp_c0_m_s);
+    fmt::print(
+        "pulp time step      {:.3g} s (acoustic, viscous and gravity limits; flow speed "
+        "up to {:.3g} m/s expected)\n",
+        i.pulp_dt_s, sim.pulp().expected_speed_m_s());
     fmt::print("pulp probes         ");
     for (const auto& p : sim.pulp().probes()) fmt::print("{} ", p.name);
     fmt::print("\n");
@@ -97,8 +102,8 @@ void print_info(const millsim::sim::Simulation& sim) {
       "about {:.0f} s on {} thread(s)\n",
       static_cast<double>(i.steps) * static_cast<double>(i.balls),
       static_cast<double>(i.steps) * i.fe_substeps * static_cast<double>(i.fe_elements),
-      static_cast<double>(i.steps) * static_cast<double>(i.pulp_particles),
-      i.estimated_wall_time_s, threads);
+      static_cast<double>(i.steps) * static_cast<double>(i.pulp_particles), i.estimated_wall_time_s,
+      threads);
 }
 
 }  // namespace
@@ -152,6 +157,20 @@ int main(int argc, char** argv) {
   post->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py");
 
   auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
+  bool verification_keys = false;
+  keys->add_flag("--verification", verification_keys,
+                 "The keys of the verification scenarios (cases/verification/) instead");
+
+  auto* verify = app.add_subcommand(
+      "verify",
+      "Run a verification scenario (cases/verification/*.toml) and compare it with its reference; "
+      "exit code 0 when every check passes, 1 when one fails");
+  verify->add_option("case", case_file, "Verification scenario file (TOML)")->required();
+  verify->add_option("--out", out_dir,
+                     "Folder for verification.json (the checks, details and curves)");
+  verify->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  verify->add_option("--set", sets, "Override a key: --set verification.refine=2 (repeatable)");
 
   try {
     app.parse(argc, argv);
@@ -161,8 +180,31 @@ int main(int argc, char** argv) {
 
   try {
     if (*keys) {
-      std::cout << millsim::config::scenario_schema().markdown();
+      std::cout << (verification_keys ? millsim::config::verification_schema()
+                                      : millsim::config::scenario_schema())
+                       .markdown();
       return millsim::kExitOk;
+    }
+    if (*verify) {
+      const auto cfg =
+          millsim::config::load_config(case_file, sets, millsim::config::verification_schema());
+      if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+      if (threads > 0) millsim::set_thread_count(threads);
+      const millsim::sim::verify::Report rep = millsim::sim::verify::run(cfg);
+      fmt::print("{}\nreference: {}\n", rep.title, rep.reference);
+      for (const auto& line : rep.lines) fmt::print("  {}\n", line);
+      for (const auto& c : rep.checks)
+        fmt::print("[{}] {} = {:.4g} ({})\n", c.passed() ? "pass" : "FAIL", c.what, c.value,
+                   c.gate_text());
+      fmt::print("{}\n", rep.passed() ? "PASSED" : "FAILED");
+      if (!out_dir.empty()) {
+        const auto path = std::filesystem::path(out_dir) / "verification.json";
+        std::ofstream out(path);
+        out << rep.to_json().dump(2) << "\n";
+        if (!out) throw millsim::Error("cannot write " + path.string());
+        fmt::print("results in {}\n", path.string());
+      }
+      return rep.passed() ? millsim::kExitOk : millsim::kExitRuntimeError;
     }
     if (*post) {
       const auto summary = millsim::sim::postprocess_run(run_dir, sets);

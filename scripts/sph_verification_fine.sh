@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The SPH verification cases (tests/verification/sph_*_test.cpp) at a finer resolution than CI
-# runs them: MILLSIM_SPH_REFINE=k divides every case's particle spacing by k (default here 2).
+# The SPH verification cases (cases/verification/sph-*.toml, run by tests/verification/sph_*_test.cpp)
+# at a finer resolution than CI runs them: MILLSIM_SPH_REFINE=k sets verification.refine = k, which
+# divides every case's particle spacing by k (default here 2). One case alone:
+# millsim verify cases/verification/FILE.toml --set verification.refine=k.
 # The gates are the same; the runs take about k³ (2-D) to k⁴ (3-D) times longer than in CI
 # (k = 2: a few minutes on two cores). Builds the release verification executable if needed.
 #   bash scripts/sph_verification_fine.sh        # k = 2

@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace millsim::config {
@@ -31,15 +32,19 @@ class Schema {
   bool is_section(const std::string& prefix) const;  // some key starts with "prefix."
   const std::vector<KeySpec>& keys() const { return keys_; }
   std::vector<std::string> sections() const;
-  std::string range_text(const KeySpec& spec) const;             // "(0, 20]" etc.
-  std::string markdown() const;                                  // the input reference
-  std::string suggestion(const std::string& unknown_key) const;  // closest known key, or ""
+  std::string range_text(const KeySpec& spec) const;                    // "(0, 20]" etc.
+  std::string markdown() const;                                         // the input reference
+  void set_preamble(std::string text) { preamble_ = std::move(text); }  // markdown()'s opening
+  std::string suggestion(const std::string& unknown_key) const;         // closest known key, or ""
 
  private:
   std::vector<KeySpec> keys_;
+  std::string preamble_;
 };
 
 // The schema of millsim scenario files.
 const Schema& scenario_schema();
+// The schema of the verification scenarios in cases/verification/ (`millsim verify`).
+const Schema& verification_schema();
 
 }  // namespace millsim::config

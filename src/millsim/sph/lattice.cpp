@@ -277,4 +277,10 @@ Fluid fluid_at_rest(const std::vector<Vec3>& points_m, double cell_volume, const
   return fluid;
 }
 
+Fluid fluid_uniform(const std::vector<Vec3>& points_m, double cell_volume, double rho0_kg_m3) {
+  Fluid f;
+  for (const Vec3& p : points_m) f.add(p, Vec3::Zero(), rho0_kg_m3, rho0_kg_m3 * cell_volume);
+  return f;
+}
+
 }  // namespace millsim::sph

@@ -59,6 +59,10 @@ namespace millsim::sph {
 // Fluid particles at rest on the given points, in hydrostatic equilibrium under gravity below a
 // free surface half a spacing above the highest point: p = ρ₀ |g| (z_s − z), ρ from the equation
 // of state, and mass ρ V so that each particle fills its lattice cell.
+// Fluid particles of density ρ₀ at rest on the given points, each of mass ρ₀ V: the start of a
+// flow without a hydrostatic pressure field (body-force driven, periodic, or without gravity).
+Fluid fluid_uniform(const std::vector<Vec3>& points_m, double cell_volume, double rho0_kg_m3);
+
 Fluid fluid_at_rest(const std::vector<Vec3>& points_m, double cell_volume, const Tait& eos,
                     const Vec3& gravity_m_s2, double dp_m);
 

@@ -213,7 +213,7 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
   st.domain_lower_m = Vec3(-0.05, -0.05, -0.05);
   st.domain_upper_m = Vec3(0.15, 0.1, 0.05);
   ASSERT_DOUBLE_EQ(st.penetration_limit, 0.5);
-  Fluid f = test::uniform_fluid(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
+  Fluid f = fluid_uniform(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
   std::size_t k = 0;  // a particle of the bottom row, away from the side walls
   for (std::size_t a = 0; a < f.size(); ++a)
     if (std::abs(f.position_m[a][0] - 0.045) < 1e-9 && f.position_m[a][1] < 0.01) k = a;

@@ -1,0 +1,51 @@
+// The verification cases of the SPH pulp as runnable scenarios (cases/verification/*.toml,
+// `millsim verify`): each builds its published set-up, runs it and compares with its reference,
+// returning the comparisons as checks with their gates. The verification tests run the same
+// scenario files, so what a user runs is what CI checks.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "millsim/config/config.hpp"
+#include "millsim/sph/kernel.hpp"
+#include "millsim/sph/system.hpp"
+
+namespace millsim::sim::verify {
+
+// One comparison with its gate.
+struct Check {
+  enum class Kind { abs_at_most, at_most, at_least };
+  std::string what;  // e.g. "floor load / (rho g H) - 1"
+  double value = 0.0;
+  double limit = 0.0;
+  Kind kind = Kind::abs_at_most;
+  bool passed() const;
+  std::string gate_text() const;  // "|x| <= 0.01" etc.
+};
+
+struct Report {
+  std::string title;               // the case and its resolution
+  std::string reference;           // what it is compared with
+  std::vector<std::string> lines;  // the details, one line each
+  std::vector<Check> checks;
+  nlohmann::json series = nlohmann::json::object();  // curves for plots, e.g. {"T": [...]}
+  bool passed() const;
+  nlohmann::json to_json() const;
+};
+
+// Runs the case a verification scenario names (schema: config::verification_schema()).
+Report run(const config::Config& cfg);
+
+Report hydrostatic_tank(sph::KernelType kernel, int refine);
+Report poiseuille(int refine);
+Report dam_break(int dimension, int refine);
+Report drum_spin_up(int refine);
+Report conservation(int dimension, int refine);
+
+// The closed tank of the conservation case (a dam break against the far wall), run for `steps`
+// steps on the current thread count: its state, for comparisons across thread counts.
+sph::SphState closed_tank_state(int dimension, int cells_per_a, long steps);
+
+}  // namespace millsim::sim::verify

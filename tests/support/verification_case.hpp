@@ -1,0 +1,39 @@
+// Runs a verification scenario of cases/verification/ the way `millsim verify` does and turns its
+// checks into test expectations, so that CI checks exactly what a user runs.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "millsim/config/config.hpp"
+#include "millsim/config/schema.hpp"
+#include "millsim/sim/verification.hpp"
+#include "sph_cases.hpp"
+
+namespace millsim::test {
+
+// cases/verification/<file> with verification.refine = MILLSIM_SPH_REFINE (default 1), printed
+// line by line, every check expected to pass; the report, for further checks.
+inline sim::verify::Report expect_verification_passes(const std::string& file,
+                                                      std::vector<std::string> sets = {}) {
+  sets.push_back("verification.refine=" + std::to_string(sph_refinement()));
+  const config::Config cfg =
+      config::load_config(std::string(MILLSIM_SOURCE_DIR) + "/cases/verification/" + file, sets,
+                          config::verification_schema());
+  const sim::verify::Report rep = sim::verify::run(cfg);
+  std::printf("%s\n  reference: %s\n", rep.title.c_str(), rep.reference.c_str());
+  for (const auto& line : rep.lines) std::printf("  %s\n", line.c_str());
+  for (const auto& c : rep.checks) {
+    std::printf("  [%s] %s = %.4g (%s)\n", c.passed() ? "pass" : "FAIL", c.what.c_str(), c.value,
+                c.gate_text().c_str());
+    EXPECT_TRUE(c.passed()) << file << ": " << c.what << " = " << c.value << ", gate "
+                            << c.gate_text();
+  }
+  EXPECT_FALSE(rep.checks.empty());
+  return rep;
+}
+
+}  // namespace millsim::test
