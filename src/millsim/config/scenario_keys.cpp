@@ -330,7 +330,7 @@ Schema build() {
              "The run stops when a particle's density is further than this fraction from ρ₀."));
   s.add(boolean("pulp.no_slip", "true",
                 "No-slip walls for the viscous stress (Adami et al. 2012); false: free slip."));
-  s.add(real("pulp.penetration_limit", "0.5", "dp", -1.0, 3.0,
+  s.add(real("pulp.penetration_limit", "1.0", "dp", -1.0, 3.0,
              "A pulp particle found deeper than this many spacings behind a wall is moved back "
              "to that depth and loses its velocity into the wall, which takes the momentum "
              "(no penetration, docs/theory.md sec. 13); negative: never."));

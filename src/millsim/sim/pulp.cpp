@@ -140,9 +140,14 @@ std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
 }
 
 std::size_t PulpModel::leaked() const {
+  // SPH places a wall only to within half a spacing (Adami's wall lies half way between the
+  // fluid and the first boundary particles, and the fluid starts on the lattice up to the
+  // surface): a particle counts as through the wall when more than dp/2 behind it.
+  const double limit = 0.5 * sph_->settings().dp_m;
   std::size_t n = 0;
   for (const Vec3& x : sph_->fluid().position_m)
-    if (x[0] * x[0] + x[1] * x[1] > radius_m_ * radius_m_ || x[2] < 0.0 || x[2] > length_m_) ++n;
+    if (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit)
+      ++n;
   return n;
 }
 

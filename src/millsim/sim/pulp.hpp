@@ -38,7 +38,7 @@ class PulpModel {
 
   const std::vector<PulpProbe>& probes() const { return probes_; }
   std::vector<double> probe_pressures_Pa(double angle_rad) const;
-  // Pulp particles outside the drum's cylinder (radius, z range): they passed through a wall.
+  // Pulp particles more than dp/2 outside the drum's cylinder (radius, z range): through a wall.
   std::size_t leaked() const;
   // How far the deepest pulp particle is behind the drum's cylinder or end walls, m (≤ 0: none).
   double deepest_behind_wall_m() const;

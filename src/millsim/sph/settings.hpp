@@ -28,7 +28,7 @@ struct SphSettings {
   bool no_slip = true;           // walls: no-slip (Adami et al. 2012) or free-slip for viscosity
   // A fluid particle found deeper than this fraction of dp behind a wall is put back on it
   // (SphSystem: no penetration); negative: never.
-  double penetration_limit = 0.5;
+  double penetration_limit = 1.0;
   DensityDiffusion diffusion = DensityDiffusion::molteni;
   double delta = 0.1;  // δ of the density diffusion term
   bool shifting = false;              // particle shifting (Skillen et al. 2013 form)

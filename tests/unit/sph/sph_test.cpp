@@ -193,7 +193,7 @@ TEST(SphSystem, ResultsIndependentOfThreadsAndRestoreContinuesBitForBit) {
 }
 
 // No penetration (docs/theory.md §13): a particle found 0.8 dp behind the floor of a tank, moving
-// into it, is put back to the limit depth with its velocity into the wall removed, and the
+// into it, is put back to the limit depth (0.5 dp here) with its velocity into the wall removed, and the
 // momentum it lost goes to the wall: over the kick-drift-kick step the fluid's momentum changes by
 // −½Δt (L_n + L_n+1) for the boundary particles' loads L plus the correction's impulse, exactly.
 TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
@@ -212,7 +212,7 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
   st.gravity_m_s2 = Vec3::Zero();
   st.domain_lower_m = Vec3(-0.05, -0.05, -0.05);
   st.domain_upper_m = Vec3(0.15, 0.1, 0.05);
-  ASSERT_DOUBLE_EQ(st.penetration_limit, 0.5);
+  st.penetration_limit = 0.5;
   Fluid f = fluid_uniform(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
   std::size_t k = 0;  // a particle of the bottom row, away from the side walls
   for (std::size_t a = 0; a < f.size(); ++a)
