@@ -95,6 +95,20 @@ void print_info(const millsim::sim::Simulation& sim) {
     fmt::print("pulp probes         ");
     for (const auto& p : sim.pulp().probes()) fmt::print("{} ", p.name);
     fmt::print("\n");
+    if (sim.has_dem()) {
+      fmt::print(
+          "pulp-ball coupling  SPH-DEM both ways: smallest ball D = {:.3g} dp, {} DEM steps per "
+          "SPH step of {:.3g} s\n",
+          i.pulp_ball_resolution, i.pulp_dem_steps, i.pulp_dt_s);
+      if (i.pulp_ball_resolution < millsim::coupling::kMinBallDiameterInSpacings)
+        fmt::print(stderr,
+                   "millsim: warning: the smallest ball is {:.3g} pulp spacings across, below the "
+                   "{:.0f} the pulp-ball coupling needs for the buoyancy within 3 % "
+                   "(docs/theory.md sec. 14); the pulp's forces on the balls are approximate "
+                   "(refine pulp.dp_m to {:.3g} m or less)\n",
+                   i.pulp_ball_resolution, millsim::coupling::kMinBallDiameterInSpacings,
+                   i.diameter_min_m / millsim::coupling::kMinBallDiameterInSpacings);
+    }
   }
   fmt::print("steps               {} to t = {:.3g} s\n", i.steps, s.end_time_s);
   fmt::print(
@@ -102,7 +116,9 @@ void print_info(const millsim::sim::Simulation& sim) {
       "about {:.0f} s on {} thread(s)\n",
       static_cast<double>(i.steps) * static_cast<double>(i.balls),
       static_cast<double>(i.steps) * i.fe_substeps * static_cast<double>(i.fe_elements),
-      static_cast<double>(i.steps) * static_cast<double>(i.pulp_particles), i.estimated_wall_time_s,
+      static_cast<double>(i.steps) / std::max(1, i.pulp_dem_steps) *
+          static_cast<double>(i.pulp_particles),
+      i.estimated_wall_time_s,
       threads);
 }
 

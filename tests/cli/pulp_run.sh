@@ -71,7 +71,7 @@ expect_input_error() {  # key, then arguments
   [[ $rc -eq 2 ]] || fail "exit code $rc for $*: $(cat "$tmp/out")"
   grep -q "$key" "$tmp/out" || fail "message for $* does not name $key: $(cat "$tmp/out")"
 }
-expect_input_error charge.enabled --set charge.enabled=true
+expect_input_error pulp.fill_fraction --set charge.enabled=true
 expect_input_error structure.model --set 'structure.model="fe"'
 expect_input_error pulp.dp_m --set pulp.dp_m=0.05
 expect_input_error pulp.volume_l --set pulp.volume_l=100

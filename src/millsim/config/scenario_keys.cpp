@@ -288,16 +288,27 @@ Schema build() {
 
   // [pulp]
   s.add(boolean("pulp.enabled", "false",
-                "Fill the mill with pulp (SPH fluid). Runs without balls and with the rigid mill "
-                "for now (the pulp-ball and pulp-lining couplings come with the wet mill)."));
+                "Fill the mill with pulp (SPH fluid): alone, or with the ball charge (the wet "
+                "mill, coupled both ways, docs/theory.md sec. 14). The mill is rigid (the "
+                "pulp-lining coupling with the FE structure comes later)."));
   s.add(real("pulp.dp_m", "0.0075", "m", 1e-5, 1.0,
              "SPH particle spacing dp (initial lattice). Cost grows as dp⁻⁴ in 3-D.", true));
   s.add(real("pulp.fill_fraction", "0.30", "-", 0.0, 1.0,
-             "Pulp volume as a fraction of the mill's free inside volume (drum less lifters). "
-             "Used when `volume_l` is unset.",
+             "Without balls: the pulp volume as a fraction of the mill's free inside volume "
+             "(drum less lifters). Used when `volume_l` is unset; with a charge use "
+             "`void_excess`.",
              true));
+  s.add(real("pulp.void_excess", "0.10", "-", 0.0, 10.0,
+             "With a charge: the pulp fills the voids of the ball bed, φ/(1 − φ) times the balls' "
+             "volume (φ = charge.bed_porosity), and this fraction of that volume more, which "
+             "stands above the bed (0.10: the interstitial filling U = 1.1). Used when "
+             "`volume_l` is unset."));
   s.add(positive("pulp.volume_l", "", "L", 1e9,
-                 "Pulp volume in litres; overrides `fill_fraction` when given."));
+                 "Pulp volume in litres; overrides `fill_fraction` and `void_excess` when given."));
+  s.add(real("pulp.charge_settle_time_s", "0.4", "s", 0.0, 100.0,
+             "With a charge: before the run, the balls settle alone in the mill at rest for this "
+             "long (DEM only, not part of the run's time), and the pulp is then filled around "
+             "the settled bed; both settle together from t = 0 until the drive starts."));
   s.add(real("pulp.density_kg_m3", "1000", "kg/m³", 100.0, 2e4,
              "Reference density ρ₀ of the pulp (1000 for water)."));
   s.add(real("pulp.viscosity_Pa_s", "1.0e-3", "Pa·s", 0.0, 1e4,
@@ -435,17 +446,23 @@ Schema build_verification() {
   Schema s;
   s.add(text("verification.case", "",
              {"sph_hydrostatic", "sph_poiseuille", "sph_dam_break", "sph_drum_spin_up",
-              "sph_conservation"},
+              "sph_conservation", "sph_dem_buoyancy", "sph_dem_floating", "sph_dem_momentum"},
              "The verification case: the hydrostatic tank (Adami et al. 2012), plane Poiseuille "
              "flow started from rest (Morris et al. 1997), the dam break (Martin & Moyce 1952), "
-             "the spin-up of a filled drum (series solution), or mass and momentum conservation "
-             "(docs/theory.md sec. 13 gives each set-up and its reference)."));
+             "the spin-up of a filled drum (series solution), mass and momentum conservation "
+             "(docs/theory.md sec. 13); and of the pulp with balls: the buoyancy of a ball held "
+             "fixed, the depth of a floating ball, and the momentum of a ball moving through "
+             "liquid (sec. 14)."));
   s.add(integer("verification.refine", "1", 1, 8,
                 "Divides the case's particle spacing by this factor: 1 is the resolution the "
                 "tests run in CI; 2 and more are the finer runs (cost ∝ refine³ in 2-D, refine⁴ "
                 "in 3-D)."));
   s.add(integer("verification.dimension", "2", 2, 3,
                 "sph_dam_break and sph_conservation: 2 (a slice) or 3 (a channel or box)."));
+  s.add(real("verification.ball_spacings", "6", "-", 2.5, 16.0,
+             "sph_dem_*: SPH particle spacings across the ball's diameter (20 mm), multiplied "
+             "by `refine`. 6 is the resolution the pulp-ball coupling is stated for "
+             "(docs/theory.md sec. 14); cost grows as its fourth power."));
   s.add(text("verification.kernel", "\"wendland_c2\"", {"wendland_c2", "cubic_spline"},
              "sph_hydrostatic: the smoothing kernel (Wendland C2 at h = 1.5 dp, the cubic spline "
              "at h = 1.3 dp)."));

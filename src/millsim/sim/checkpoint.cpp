@@ -272,6 +272,11 @@ void members(A& a, S& r) {
   a.field("probe_deflection_max_m", r.probe_deflection_max_m);
   a.field("pulp_potential0_J", r.pulp_potential0_J);
   a.field("pulp_pressure_max_Pa", r.pulp_pressure_max_Pa);
+  a.field("pulp_probe_sum_Pa", r.pulp_probe_sum_Pa);
+  a.field("pulp_probe_samples", r.pulp_probe_samples);
+  a.field("pulp_torque_integral_Nms", r.pulp_torque_integral_Nms);
+  a.field("pulp_torque_window_s", r.pulp_torque_window_s);
+  a.field("pulp_work_on_balls_J", r.pulp_work_on_balls_J);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, sph::Fluid>

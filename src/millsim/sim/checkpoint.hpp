@@ -29,7 +29,8 @@ namespace millsim::sim {
 // 3: the DEM-FEM contacts, the collision energy histogram, impact energies of wall contacts.
 // 4: the pulp (SPH fluid, boundary particles, neighbour lists) and its probes.
 // 5: the pulp's no-penetration corrections of the last step and their count.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 5;
+// 6: the wet mill (the pulp's work on the balls), the pulp's probe and torque averages.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 6;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 
@@ -64,6 +65,11 @@ struct RunState {
   std::vector<double> probe_deflection_max_m;  // per probe, in the averaging window
   double pulp_potential0_J = 0.0;    // the pulp's potential energy at the start
   double pulp_pressure_max_Pa = 0.0;  // largest particle pressure at the probe times
+  // The averaging window's pulp probes (sums per probe) and the pulp's torque on the mill.
+  std::vector<double> pulp_probe_sum_Pa;
+  long long pulp_probe_samples = 0;
+  double pulp_torque_integral_Nms = 0.0, pulp_torque_window_s = 0.0;
+  double pulp_work_on_balls_J = 0.0;  // the wet mill: the pulp's work on the balls
 };
 
 struct Checkpoint {

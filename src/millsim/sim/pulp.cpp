@@ -20,7 +20,7 @@ constexpr double kSoundSpeedFactor = 10.0;
 
 }  // namespace
 
-PulpModel::PulpModel(const Scenario& s, double omega_rad_s) {
+PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls) {
   geometry::DrumSpec spec = s.drum;
   geometry::MillMeshes m;
   try {
@@ -72,13 +72,41 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s) {
   std::vector<const geometry::Surface*> ptrs;
   for (const auto& surf : surfaces_) ptrs.push_back(&surf);
   sph::Lattice lattice = sph::build_lattice(ptrs, ls);
+  double volume = p.volume_m3 > 0.0 ? p.volume_m3 : 0.0;
+  std::string volume_key = p.volume_m3 > 0.0 ? "pulp.volume_l" : "pulp.fill_fraction";
+  double volume_value = p.volume_m3 > 0.0 ? 1e3 * p.volume_m3 : p.fill_fraction;
+  if (balls && balls->size() > 0) {
+    // The balls are walls of the pulp: the fluid fills the space around them.
+    coupling::SphDemSettings cs;
+    cs.dp_m = dp;
+    cs.wall_depth_m = st.support_m();
+    balls_ = std::make_unique<coupling::SphDemCoupling>(*balls, cs,
+                                                        static_cast<Index>(surfaces_.size()));
+    lattice.fluid_points_m = balls_->outside_balls(lattice.fluid_points_m, *balls);
+    lattice.walls.append(balls_->wall_particles());
+    for (const auto& surf : balls_->surfaces()) ptrs.push_back(&surf);
+    double ball_volume = 0.0, d_min = std::numeric_limits<double>::infinity();
+    for (double r : balls->radius_m) {
+      ball_volume += 4.0 / 3.0 * kPi * r * r * r;
+      d_min = std::min(d_min, 2.0 * r);
+    }
+    ball_resolution_ = d_min / dp;
+    const double phi = s.charge.bed_porosity;
+    if (p.volume_m3 <= 0.0) {
+      volume = (1.0 + p.void_excess) * phi / (1.0 - phi) * ball_volume;
+      volume_key = "pulp.void_excess";
+      volume_value = p.void_excess;
+    }
+  } else if (p.volume_m3 <= 0.0) {
+    volume = p.fill_fraction * static_cast<double>(lattice.fluid_points_m.size()) *
+             lattice.cell_volume;
+  }
   free_volume_m3_ = static_cast<double>(lattice.fluid_points_m.size()) * lattice.cell_volume;
-  const double volume = p.volume_m3 > 0.0 ? p.volume_m3 : p.fill_fraction * free_volume_m3_;
   if (volume > free_volume_m3_)
-    throw InputError(p.volume_m3 > 0.0 ? "pulp.volume_l" : "pulp.fill_fraction",
-                     fmt::format("{}", p.volume_m3 > 0.0 ? 1e3 * p.volume_m3 : p.fill_fraction),
-                     fmt::format("a pulp volume the mill holds: {:.4g} L at dp = {} m",
-                                 1e3 * free_volume_m3_, dp));
+    throw InputError(volume_key, fmt::format("{}", volume_value),
+                     fmt::format("a pulp volume the mill holds: {:.4g} L at dp = {} m (asked "
+                                 "for {:.4g} L)",
+                                 1e3 * free_volume_m3_, dp, 1e3 * volume));
   std::vector<Vec3> points;
   try {
     points = sph::fill_to_volume(lattice.fluid_points_m, lattice.cell_volume, volume,
@@ -93,6 +121,7 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s) {
   sph_ = std::make_unique<sph::SphSystem>(
       sph::fluid_at_rest(points, lattice.cell_volume, st.eos, st.gravity_m_s2, dp),
       std::move(lattice.walls), ptrs, st);
+  if (balls_) balls_->configure(*sph_, *balls);
   dt_s_ = sph_->stable_dt_s(v_expected_m_s_);
 
   // Probes: the bottom of the shell half way along (lab frame), then the user's.
@@ -128,8 +157,14 @@ void PulpModel::step(double dt_s, double angle_rad, double omega_rad_s) {
 
 double PulpModel::drive_torque_Nm() const {
   double t = 0.0;
-  for (const auto& l : sph_->surface_loads()) t -= l.torque_z_Nm;
+  const auto& loads = sph_->surface_loads();
+  for (std::size_t k = 0; k < surfaces_.size(); ++k) t -= loads[k].torque_z_Nm;
   return t;
+}
+
+std::size_t PulpModel::inside_balls(const dem::Balls& balls) const {
+  if (!balls_) return 0;
+  return balls_->fluid_inside(sph_->fluid().position_m, balls, 0.5 * sph_->settings().dp_m);
 }
 
 std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "millsim/coupling/sph_dem.hpp"
+#include "millsim/dem/balls.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sph/system.hpp"
@@ -21,8 +23,11 @@ struct PulpProbe {
 class PulpModel {
  public:
   // Builds the walls from the scenario's drum, fills the pulp to its volume at rest under
-  // gravity, and picks the speed of sound and time step for the drive speed omega_rad_s.
-  PulpModel(const Scenario& s, double omega_rad_s);
+  // gravity, and picks the speed of sound and time step for the drive speed omega_rad_s. With
+  // balls (the wet mill), each ball is a wall of the pulp too (coupling::SphDemCoupling) and the
+  // pulp fills the space around them, from the bottom up, to (1 + pulp.void_excess) times the
+  // bed's voids unless pulp.volume_l is given.
+  PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls = nullptr);
 
   const sph::SphSystem& system() const { return *sph_; }
   sph::SphSystem& mutable_system() { return *sph_; }
@@ -33,8 +38,17 @@ class PulpModel {
   void initialise(double angle_rad, double omega_rad_s);
   // One SPH step to the time at which the mill stands at angle_rad turning at omega_rad_s.
   void step(double dt_s, double angle_rad, double omega_rad_s);
-  // Torque about the mill axis the drive supplies against the pulp, last evaluation.
+  // The mill's walls turned to angle_rad at omega_rad_s (before an SPH step the wet mill's
+  // stepper makes).
+  void move_walls(double angle_rad, double omega_rad_s);
+  // Torque about the mill axis the drive supplies against the pulp, last evaluation (the mill's
+  // walls only: what the pulp does to the balls reaches the drive through the balls).
   double drive_torque_Nm() const;
+  // The pulp-ball coupling (null without balls).
+  coupling::SphDemCoupling* ball_coupling() { return balls_.get(); }
+  const coupling::SphDemCoupling* ball_coupling() const { return balls_.get(); }
+  // Spacings across the smallest ball diameter (0 without balls).
+  double ball_resolution() const { return ball_resolution_; }
 
   const std::vector<PulpProbe>& probes() const { return probes_; }
   std::vector<double> probe_pressures_Pa(double angle_rad) const;
@@ -42,14 +56,16 @@ class PulpModel {
   std::size_t leaked() const;
   // How far the deepest pulp particle is behind the drum's cylinder or end walls, m (≤ 0: none).
   double deepest_behind_wall_m() const;
+  // Pulp particles more than dp/2 inside a ball (through its wall); 0 without balls.
+  std::size_t inside_balls(const dem::Balls& balls) const;
   // The walls as one triangle set in the lab frame, with the surface index per node (VTK).
   const std::vector<geometry::Surface>& surfaces() const { return surfaces_; }
 
  private:
-  void move_walls(double angle_rad, double omega_rad_s);
-
   std::vector<geometry::TriangleMesh> body_;   // mill frame
   std::vector<geometry::Surface> surfaces_;    // lab frame, current
+  std::unique_ptr<coupling::SphDemCoupling> balls_;
+  double ball_resolution_ = 0.0;
   std::unique_ptr<sph::SphSystem> sph_;
   std::vector<PulpProbe> probes_;
   double radius_m_ = 0.0, length_m_ = 0.0;

@@ -66,6 +66,8 @@ PulpSpec pulp(const config::Config& c) {
   p.enabled = c.boolean("pulp.enabled");
   p.fill_fraction = c.real("pulp.fill_fraction");
   if (c.is_set("pulp.volume_l")) p.volume_m3 = 1e-3 * c.real("pulp.volume_l");
+  p.void_excess = c.real("pulp.void_excess");
+  p.charge_settle_time_s = c.real("pulp.charge_settle_time_s");
   if (c.is_set("pulp.speed_of_sound_m_s")) p.speed_of_sound_m_s = c.real("pulp.speed_of_sound_m_s");
   sph::SphSettings& st = p.settings;
   st.dimension = 3;
@@ -203,10 +205,14 @@ Scenario build_scenario(const config::Config& c) {
                      "true for a rigid mill (structure.model = \"rigid\"): a run without balls "
                      "needs the FE structure (structure.model = \"fe\") or the pulp "
                      "(pulp.enabled = true)");
-  if (s.pulp.enabled && s.charge_enabled)
-    throw InputError("charge.enabled", "true",
-                     "false with pulp.enabled = true: the pulp-ball coupling (SPH-DEM) is not "
-                     "part of this version; run the pulp alone (charge.enabled = false)");
+  if (s.pulp.enabled && s.charge_enabled && c.is_set("pulp.fill_fraction"))
+    throw InputError("pulp.fill_fraction", fmt::format("{}", s.pulp.fill_fraction),
+                     "unset with a charge (charge.enabled = true): the wet mill's pulp is given "
+                     "by pulp.void_excess over the bed's voids, or by pulp.volume_l");
+  if (s.pulp.enabled && !s.charge_enabled && c.is_set("pulp.void_excess"))
+    throw InputError("pulp.void_excess", fmt::format("{}", s.pulp.void_excess),
+                     "unset without a charge (charge.enabled = false): the pulp alone is given "
+                     "by pulp.fill_fraction or pulp.volume_l");
   if (s.pulp.enabled && s.structure.fe)
     throw InputError("structure.model", "\"fe\"",
                      "\"rigid\" with pulp.enabled = true: the pulp-lining coupling (SPH-FEM) "

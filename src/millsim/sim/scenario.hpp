@@ -72,6 +72,8 @@ struct PulpSpec {
   bool enabled = false;
   double fill_fraction = 0.3;  // of the free inside volume, when volume_m3 is 0
   double volume_m3 = 0.0;
+  double void_excess = 0.1;  // with a charge: pulp = (1 + this) × the bed's voids
+  double charge_settle_time_s = 0.4;  // with a charge: DEM-only settling before the pulp is filled
   std::optional<double> speed_of_sound_m_s;  // unset: 10 × the expected flow speed
   sph::SphSettings settings;                 // dp, kernel, EOS (c₀ filled in by Simulation)
   double probe_interval_s = 0.01;

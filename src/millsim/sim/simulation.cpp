@@ -98,7 +98,7 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
 
 void Simulation::build_pulp() {
   const Scenario& s = scenario_;
-  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s);
+  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, dem_ ? &dem_->balls() : nullptr);
   const sph::SphSystem& sys = pulp_->system();
   info_.pulp_particles = sys.fluid().size();
   info_.pulp_wall_particles = sys.walls().size();
@@ -109,6 +109,20 @@ void Simulation::build_pulp() {
   info_.pulp_c0_m_s = sys.settings().eos.c0_m_s;
   info_.pulp_h_m = sys.settings().h_m();
   info_.pulp_dt_s = pulp_->dt_s();
+  info_.pulp_ball_resolution = pulp_->ball_resolution();
+  if (dem_) {
+    // The wet mill: n DEM steps per SPH step, the SPH step the largest multiple of the DEM's
+    // within its own stable step; the run steps at the DEM's step.
+    const double dt = dem_->dt_s();
+    pulp_dem_steps_ = std::max(1, static_cast<int>(std::floor(pulp_->dt_s() / dt * (1.0 + 1e-12))));
+    info_.pulp_dem_steps = pulp_dem_steps_;
+    info_.pulp_dt_s = pulp_dem_steps_ * dt;
+    const int threads = s.threads > 0 ? s.threads : thread_count();
+    info_.estimated_wall_time_s += static_cast<double>(info_.steps) / pulp_dem_steps_ *
+                                   static_cast<double>(info_.pulp_particles) *
+                                   kEstimatedSecondsPerPulpParticleStep / std::max(1, threads);
+    return;
+  }
   // The pulp alone (no balls, rigid mill): its step is the run's.
   info_.dt_s = pulp_->dt_s();
   info_.steps = static_cast<long long>(std::ceil(s.end_time_s / info_.dt_s - 1e-9));
@@ -121,6 +135,40 @@ void Simulation::build_pulp() {
                                 static_cast<double>(info_.pulp_particles) *
                                 kEstimatedSecondsPerPulpParticleStep /
                                 std::max(1, thread_count());
+}
+
+void Simulation::settle_charge_for_pulp(const RunOptions& options) {
+  const Scenario& s = scenario_;
+  dem::DemSystem& dem = *dem_;
+  const long long steps = std::llround(s.pulp.charge_settle_time_s / dem.dt_s());
+  if (steps > 0) {
+    dem.set_wall_motion(0.0, 0.0);
+    dem.initialise();
+    auto last = std::chrono::steady_clock::now();
+    for (long long k = 1; k <= steps; ++k) {
+      if (options.stop_requested && options.stop_requested->load()) break;
+      dem.step(0.0, 0.0);
+      const auto now = std::chrono::steady_clock::now();
+      if (options.progress &&
+          (std::chrono::duration<double>(now - last).count() >= s.output.progress_interval_s ||
+           k == steps)) {
+        last = now;
+        std::fprintf(stderr, "settling the charge before the pulp is filled in: %.3f / %.3f s\n",
+                     static_cast<double>(k) * dem.dt_s(), s.pulp.charge_settle_time_s);
+      }
+    }
+    // The settled charge is the run's initial state: its step count starts at 0.
+    dem::DemState st = dem.state();
+    st.steps = 0;
+    dem.restore(std::move(st));
+  }
+  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, &dem.balls());
+  if (pulp_->system().fluid().size() != info_.pulp_particles ||
+      pulp_->system().walls().size() != info_.pulp_wall_particles)
+    throw Error(fmt::format("the pulp around the settled charge has {} particles and {} boundary "
+                            "particles, not the {} and {} of the set-up",
+                            pulp_->system().fluid().size(), pulp_->system().walls().size(),
+                            info_.pulp_particles, info_.pulp_wall_particles));
 }
 
 namespace {
@@ -361,6 +409,12 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   PulpModel* pulp = pulp_.get();                      // the pulp in the rigid mill
   std::optional<DemFemStepper> stepper;
   if (contact) stepper.emplace(*dem, *fe, *contact, drive_, fe_substeps_);
+  const bool wet = pulp && dem;  // pulp and balls, coupled (SPH-DEM)
+  if (wet && !resume_) settle_charge_for_pulp(options);
+  pulp = pulp_.get();
+  std::optional<SphDemStepper> wet_stepper;
+  if (wet)
+    wet_stepper.emplace(*dem, pulp_->mutable_system(), *pulp_->ball_coupling(), pulp_dem_steps_);
   const fs::path out = options.out_dir;
   std::error_code ec;
   fs::create_directories(out / "vtk", ec);
@@ -419,6 +473,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       throw Error(fmt::format("the checkpoint {} pulp, the scenario {}",
                               c.has_pulp ? "has" : "has no", pulp ? "has" : "has none"));
     if (pulp) pulp->mutable_system().restore(std::move(c.pulp));
+    if (wet_stepper) {
+      wet_stepper->restore_loads();
+      pulp->ball_coupling()->set_work_on_balls_J(c.run.pulp_work_on_balls_J);
+    }
     if (contact != nullptr) {
       if (!c.has_contact)
         throw Error("the checkpoint has no DEM-FEM contact state for this coupled scenario");
@@ -502,6 +560,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       e.dissipated_rolling_J += c.dissipated_rolling_J;
       e.drive_work_J += c.work_on_balls_J;
     }
+    // The pulp's work on the balls (its forces' kicks), booked as work supplied to the charge.
+    if (wet) e.drive_work_J += pulp->ball_coupling()->work_on_balls_J();
     return e;
   };
   auto fe_residual = [&] {
@@ -579,8 +639,15 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   // mill), and the largest particle pressure since the start for the summary.
   auto write_pulp_probes = [&](double t, double angle) {
     std::vector<double> row = {t};
-    for (double p : pulp->probe_pressures_Pa(angle)) row.push_back(p);
+    const std::vector<double> pressures = pulp->probe_pressures_Pa(angle);
+    for (double p : pressures) row.push_back(p);
     probes_csv->write_row(row);
+    if (t > s.torque.settling_time_s) {
+      if (rs.pulp_probe_sum_Pa.size() != pressures.size())
+        rs.pulp_probe_sum_Pa.assign(pressures.size(), 0.0);
+      for (std::size_t k = 0; k < pressures.size(); ++k) rs.pulp_probe_sum_Pa[k] += pressures[k];
+      ++rs.pulp_probe_samples;
+    }
     rs.pulp_pressure_max_Pa = std::max(rs.pulp_pressure_max_Pa, pulp->system().max_pressure_Pa());
   };
   auto write_pulp = [&] {
@@ -592,23 +659,38 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                          {{"pressure_Pa", f.pressure_Pa}, {"density_kg_m3", f.density_kg_m3},
                           {"id", id}},
                          {{"velocity_m_s", f.velocity_m_s}});
-    // The walls the pulp sees, in the lab frame.
+    // The walls the pulp sees, in the lab frame, with the pulp's load on them: the force on each
+    // node, and the pressure on the lining, the force's component into the wall over the node's
+    // share of the area (a third of each triangle around it).
     std::vector<Vec3> nodes;
     std::vector<geometry::Triangle> tris;
-    std::vector<double> part, node_force;
+    std::vector<double> part, node_force, node_pressure;
     for (std::size_t w = 0; w < pulp->surfaces().size(); ++w) {
       const auto& surf = pulp->surfaces()[w];
+      const auto& forces = pulp->system().node_forces_N()[w];
       const Index base = static_cast<Index>(nodes.size());
+      std::vector<Vec3> area_normal(surf.nodes_m.size(), Vec3::Zero());
+      for (const auto& t3 : surf.triangles) {
+        const Vec3 an = (surf.nodes_m[t3[1]] - surf.nodes_m[t3[0]])
+                            .cross(surf.nodes_m[t3[2]] - surf.nodes_m[t3[0]]) /
+                        6.0;  // a third of the triangle's area vector
+        for (Index k : t3) area_normal[k] += an;
+      }
       for (std::size_t n = 0; n < surf.nodes_m.size(); ++n) {
         nodes.push_back(surf.nodes_m[n]);
         part.push_back(static_cast<double>(w));
-        node_force.push_back(pulp->system().node_forces_N()[w][n].norm());
+        node_force.push_back(forces[n].norm());
+        const double a2 = area_normal[n].squaredNorm();
+        // The normals point into the mill: the pulp presses the wall along −n.
+        node_pressure.push_back(a2 > 0.0 ? -forces[n].dot(area_normal[n]) / a2 : 0.0);
       }
       for (const auto& t3 : surf.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
     }
     const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", rs.frame);
     io::write_vtp_surface(out / mill_name, nodes, tris,
-                          {{"surface_id", part}, {"pulp_node_force_N", node_force}});
+                          {{"surface_id", part},
+                           {"pulp_node_force_N", node_force},
+                           {"pulp_pressure_Pa", node_pressure}});
     return std::make_pair(name, mill_name);
   };
   auto write_structure = [&](double angle) {
@@ -674,6 +756,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                          {{"velocity_m_s", b.velocity_m_s},
                           {"omega_rad_s", b.omega_rad_s},
                           {"contact_force_N", contact_force}});
+    series.add(t, balls_name, "balls");
+    if (pulp) {  // the pulp's frame holds the mill with its load
+      ++rs.frame;
+      return;
+    }
     // The mill surfaces, turned to the current angle, as one polydata.
     const Mat3 rot = dem::rotation_z(dem->wall_angle_rad());
     std::vector<Vec3> nodes;
@@ -690,7 +777,6 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     }
     const std::string mill_name = fmt::format("vtk/mill_{:06}.vtp", rs.frame);
     io::write_vtp_surface(out / mill_name, nodes, tris, {{"surface_id", part}});
-    series.add(t, balls_name, "balls");
     series.add(t, mill_name, "mill");
     ++rs.frame;
   };
@@ -706,6 +792,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (probes_csv) saved.probes_csv = {probes_csv->sync(), probes_csv->rows_written()};
     saved.series = series.entries();
     saved.wall_time_s = rs.wall_time_s + elapsed_s();
+    if (wet) saved.pulp_work_on_balls_J = pulp->ball_coupling()->work_on_balls_J();
     Checkpoint c;
     c.millsim_version = MILLSIM_VERSION;
     c.scenario_source = s.source;
@@ -739,8 +826,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       dem->set_wall_motion(0.0, 0.0);
       dem->initialise();
     }
-    if (pulp) {
+    if (wet_stepper) {
+      pulp->move_walls(0.0, 0.0);
+      wet_stepper->initialise();
+    } else if (pulp) {
       pulp->initialise(0.0, 0.0);
+    }
+    if (pulp) {
       rs.pulp_potential0_J = pulp->system().energy().potential_J;
       rs.next_probe_s = 0.0;
     }
@@ -784,6 +876,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     };
     if (stepper)
       stepper->step(t - dt, on_substep);
+    else if (wet_stepper)
+      wet_stepper->step(angle, drive_.omega_at(t),
+                        [&] { pulp->move_walls(angle, drive_.omega_at(t)); });
     else if (dem)
       dem->step(angle, drive_.omega_at(t));
     else if (pulp)
@@ -791,6 +886,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     double torque = dem ? dem->drive_torque_Nm() : 0.0;
     if (pulp) {
       torque += pulp->drive_torque_Nm();
+      if (t > s.torque.settling_time_s) {
+        rs.pulp_torque_integral_Nms += pulp->drive_torque_Nm() * dt;
+        rs.pulp_torque_window_s += dt;
+      }
       if (probes_csv && t >= rs.next_probe_s - 1e-12) {
         write_pulp_probes(t, angle);
         rs.next_probe_s += s.pulp.probe_interval_s > 0 ? s.pulp.probe_interval_s : dt;
@@ -1074,6 +1173,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["pulp_leaked"] = leaked;
     j["pulp_behind_wall_max_m"] = std::max(pulp->deepest_behind_wall_m(), 0.0);
     j["pulp_wall_corrections"] = sys.wall_corrections();
+    j["pulp_neighbour_rebuilds"] = sys.neighbour_rebuilds();
+    j["pulp_steps"] = sys.steps();
     if (leaked > 0)
       std::fprintf(stderr,
                    "millsim: warning: %zu of %zu pulp particles ended behind the mill's walls "
@@ -1083,9 +1184,39 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                    std::max(pulp->deepest_behind_wall_m(), 0.0) / info_.pulp_dp_m,
                    info_.pulp_dp_m);
     j["pulp_max_speed_m_s"] = sys.max_speed_m_s();
-    j["pulp_particle_steps_per_s"] = static_cast<double>(step - first_step) *
-                                     static_cast<double>(info_.pulp_particles) /
-                                     std::max(elapsed_s(), 1e-9);
+    const double sph_steps = static_cast<double>(step - first_step) /
+                             static_cast<double>(wet ? pulp_dem_steps_ : 1);
+    j["pulp_particle_steps_per_s"] =
+        sph_steps * static_cast<double>(info_.pulp_particles) / std::max(elapsed_s(), 1e-9);
+    // Averages over the window after analysis.settling_time_s: pressure at each probe, and the
+    // pulp's own torque on the mill (its share of torque_mean_Nm; with balls, what the pulp does
+    // to the charge reaches the mill through the balls' contacts).
+    nlohmann::json mean_p = nlohmann::json::object();
+    for (std::size_t k = 0; k < pulp->probes().size(); ++k)
+      mean_p[pulp->probes()[k].name] =
+          rs.pulp_probe_samples > 0 && k < rs.pulp_probe_sum_Pa.size()
+              ? nlohmann::json(rs.pulp_probe_sum_Pa[k] / static_cast<double>(rs.pulp_probe_samples))
+              : nlohmann::json(nullptr);
+    j["pulp_pressure_mean_Pa"] = mean_p;
+    j["torque_pulp_share_Nm"] = rs.pulp_torque_window_s > 0.0
+                                    ? nlohmann::json(rs.pulp_torque_integral_Nms /
+                                                     rs.pulp_torque_window_s)
+                                    : nlohmann::json(nullptr);
+    if (wet) {
+      const dem::Balls& b = dem->balls();
+      const std::size_t inside = pulp->inside_balls(b);
+      j["pulp_inside_balls"] = inside;
+      j["pulp_ball_resolution"] = info_.pulp_ball_resolution;
+      j["pulp_dem_steps"] = pulp_dem_steps_;
+      j["pulp_work_on_balls_J"] = pulp->ball_coupling()->work_on_balls_J();
+      const SphDemStepper::Timing& tm = wet_stepper->timing();
+      j["time_split_s"] = {{"dem", tm.dem_s}, {"sph", tm.sph_s}, {"sph_dem_coupling", tm.coupling_s}};
+      if (inside > 0)
+        std::fprintf(stderr,
+                     "millsim: warning: %zu pulp particles ended more than dp/2 inside a ball "
+                     "(pulp_inside_balls); the balls' walls do not hold them at this resolution\n",
+                     inside);
+    }
     const sph::SphEnergy pe = sys.energy();
     j["pulp_energy_J"] = {{"kinetic", pe.kinetic_J},
                           {"potential_change", pe.potential_J - rs.pulp_potential0_J},

@@ -16,6 +16,7 @@
 #include "millsim/sim/drive.hpp"
 #include "millsim/sim/pulp.hpp"
 #include "millsim/sim/scenario.hpp"
+#include "millsim/sim/sph_dem_stepper.hpp"
 
 namespace millsim::sim {
 
@@ -44,6 +45,10 @@ struct BuildInfo {
   std::size_t pulp_particles = 0, pulp_wall_particles = 0;
   double pulp_mass_kg = 0.0, pulp_volume_m3 = 0.0, pulp_free_volume_m3 = 0.0;
   double pulp_dp_m = 0.0, pulp_dt_s = 0.0, pulp_c0_m_s = 0.0, pulp_h_m = 0.0;
+  // The wet mill (pulp with balls): DEM steps per SPH step, and spacings across the smallest ball
+  // (below coupling::kMinBallDiameterInSpacings the buoyancy is not resolved to 3 %).
+  int pulp_dem_steps = 0;
+  double pulp_ball_resolution = 0.0;
 };
 
 // A structure probe: the element (stress, strain) and node (acceleration) nearest its point.
@@ -95,6 +100,9 @@ class Simulation {
   void build_structure();
   void build_coupling();
   void build_pulp();
+  // The wet mill, before the run: the balls settle alone in the mill at rest for
+  // pulp.charge_settle_time_s, and the pulp is filled around the settled bed.
+  void settle_charge_for_pulp(const RunOptions& options);
 
   std::unique_ptr<dem::DemSystem> dem_;
   std::unique_ptr<fem::FeSystem> fe_;
@@ -103,6 +111,7 @@ class Simulation {
   int fe_substeps_ = 0;
   std::vector<Probe> probes_;
   std::unique_ptr<PulpModel> pulp_;  // the pulp in the rigid mill
+  int pulp_dem_steps_ = 0;           // the wet mill: DEM steps per SPH step
   std::optional<Checkpoint> resume_;
 };
 

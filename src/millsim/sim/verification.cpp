@@ -62,8 +62,6 @@ nlohmann::json Report::to_json() const {
   return j;
 }
 
-namespace {
-
 Check abs_at_most(std::string what, double value, double limit) {
   return Check{std::move(what), value, limit, Check::Kind::abs_at_most};
 }
@@ -73,6 +71,8 @@ Check at_most(std::string what, double value, double limit) {
 Check at_least(std::string what, double value, double limit) {
   return Check{std::move(what), value, limit, Check::Kind::at_least};
 }
+
+namespace {
 
 geometry::Surface box_surface(const Vec3& lo, const Vec3& hi, const std::string& name) {
   return geometry::surface_at_rest(geometry::closed_box(lo, hi, name));
@@ -1036,7 +1036,7 @@ Report run(const config::Config& cfg) {
   if (!cfg.is_set("verification.case"))
     throw InputError("verification.case", "(missing)",
                      "one of sph_hydrostatic, sph_poiseuille, sph_dam_break, sph_drum_spin_up, "
-                     "sph_conservation");
+                     "sph_conservation, sph_dem_buoyancy, sph_dem_floating, sph_dem_momentum");
   const std::string& name = cfg.string("verification.case");
   const int refine = static_cast<int>(cfg.integer("verification.refine"));
   const int dimension = static_cast<int>(cfg.integer("verification.dimension"));
@@ -1048,6 +1048,10 @@ Report run(const config::Config& cfg) {
   if (name == "sph_poiseuille") return poiseuille(refine);
   if (name == "sph_dam_break") return dam_break(dimension, refine);
   if (name == "sph_drum_spin_up") return drum_spin_up(refine);
+  const double spacings = cfg.real("verification.ball_spacings") * refine;
+  if (name == "sph_dem_buoyancy") return ball_buoyancy(spacings);
+  if (name == "sph_dem_floating") return ball_floating(spacings);
+  if (name == "sph_dem_momentum") return ball_momentum(spacings);
   return conservation(dimension, refine);
 }
 

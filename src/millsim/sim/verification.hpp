@@ -25,6 +25,10 @@ struct Check {
   std::string gate_text() const;  // "|x| <= 0.01" etc.
 };
 
+Check abs_at_most(std::string what, double value, double limit);  // |value| <= limit
+Check at_most(std::string what, double value, double limit);      // value <= limit
+Check at_least(std::string what, double value, double limit);     // value >= limit
+
 struct Report {
   std::string title;               // the case and its resolution
   std::string reference;           // what it is compared with
@@ -43,6 +47,15 @@ Report poiseuille(int refine);
 Report dam_break(int dimension, int refine);
 Report drum_spin_up(int refine);
 Report conservation(int dimension, int refine);
+
+// Pulp and balls (SPH-DEM, docs/theory.md sec. 14): a ball held fixed in liquid at rest
+// (buoyancy), a ball lighter than the liquid floating free (its depth), and a ball moving
+// through liquid in a periodic box without gravity (momentum of ball and fluid together).
+Report ball_buoyancy(double spacings);
+Report ball_floating(double spacings);
+// The depth a sphere of radius R floats at, density_ratio = rho_b / rho_f in (0, 1).
+double floating_depth(double R, double density_ratio);
+Report ball_momentum(double spacings);
 
 // The closed tank of the conservation case (a dam break against the far wall), run for `steps`
 // steps on the current thread count: its state, for comparisons across thread counts.

@@ -67,6 +67,11 @@ struct WallParticles {
     density_kg_m3.push_back(0.0);
     force_N.push_back(Vec3::Zero());
   }
+  // Appends another set (its surface indices as they are).
+  void append(const WallParticles& o) {
+    for (std::size_t k = 0; k < o.size(); ++k)
+      add(o.surface[k], o.triangle[k], o.weight[k], o.offset_m[k], o.volume[k], o.position_m[k]);
+  }
 };
 
 }  // namespace millsim::sph

@@ -74,6 +74,20 @@ SphSystem::SphSystem(Fluid fluid, WallParticles walls,
   for (std::size_t s = 0; s < surfaces_.size(); ++s)
     node_forces_[s].assign(surfaces_[s]->node_count(), Vec3::Zero());
   shift_.assign(fluid_.size(), Vec3::Zero());
+  penetration_limit_.assign(surfaces_.size(), settings_.penetration_limit);
+  spheres_.assign(surfaces_.size(), Sphere{});
+}
+
+void SphSystem::set_sphere(Index surface, const Sphere& sphere) {
+  if (surface < 0 || static_cast<std::size_t>(surface) >= surfaces_.size())
+    throw Error("SPH: a sphere for a surface that does not exist");
+  spheres_[static_cast<std::size_t>(surface)] = sphere;
+}
+
+void SphSystem::set_penetration_limit(Index surface, double fraction_of_dp) {
+  if (surface < 0 || static_cast<std::size_t>(surface) >= surfaces_.size())
+    throw Error("SPH: a penetration limit for a surface that does not exist");
+  penetration_limit_[static_cast<std::size_t>(surface)] = fraction_of_dp;
 }
 
 void SphSystem::initialise() {
@@ -156,7 +170,6 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
   const double dp = settings_.dp_m;
   const double reach2 = kGuardReachFraction * kGuardReachFraction * dp * dp;
   const double tie = kTieFractionOfSpacing * dp;
-  const double depth_limit = settings_.penetration_limit * dp;
   const bool planar = settings_.dimension == 2;
   Fluid& f = fluid_;
   const WallParticles& wp = walls_;
@@ -192,11 +205,24 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
       if (done) continue;
       const auto& surf = *surfaces_[cand[c].surface];
       spatial::SignedDistance sd;
-      for (int e = c; e < nc; ++e) {
-        if (cand[e].surface != cand[c].surface) continue;
-        const auto& tri = surf.triangles[cand[e].triangle];
-        sd.add(cand[e].image, cand[e].triangle, surf.nodes_m[tri[0]], surf.nodes_m[tri[1]],
-               surf.nodes_m[tri[2]], tie);
+      const Sphere& sph = spheres_[static_cast<std::size_t>(cand[c].surface)];
+      if (sph.radius_m > 0.0) {
+        // A sphere: its exact distance (the few triangles of its boundary particles near x are
+        // not the whole of the sphere near x, and their planes misjudge it).
+        const Vec3 r = cand[c].image - sph.centre_m;
+        const double rn = r.norm();
+        sd.normal = rn > 0.0 ? Vec3(r / rn) : Vec3(0.0, 1.0, 0.0);
+        sd.distance = std::abs(rn - sph.radius_m);
+        sd.cosine = rn > sph.radius_m ? 1.0 : -1.0;
+        sd.point = sph.centre_m + sph.radius_m * sd.normal;
+        sd.triangle = cand[c].triangle;
+      } else {
+        for (int e = c; e < nc; ++e) {
+          if (cand[e].surface != cand[c].surface) continue;
+          const auto& tri = surf.triangles[cand[e].triangle];
+          sd.add(cand[e].image, cand[e].triangle, surf.nodes_m[tri[0]], surf.nodes_m[tri[1]],
+                 surf.nodes_m[tri[2]], tie);
+        }
       }
       if (deepest_surface < 0 || sd.value() < deepest.value()) {
         deepest = sd;
@@ -204,7 +230,8 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
         deepest_image = cand[c].image;
       }
     }
-    if (!(deepest.value() < -depth_limit)) return;
+    const double depth_limit = penetration_limit_[static_cast<std::size_t>(deepest_surface)] * dp;
+    if (depth_limit < 0.0 || !(deepest.value() < -depth_limit)) return;
     const auto& surf = *surfaces_[deepest_surface];
     const auto& tri = surf.triangles[deepest.triangle];
     const Vec3 &n0 = surf.nodes_m[tri[0]], &n1 = surf.nodes_m[tri[1]], &n2 = surf.nodes_m[tri[2]];
@@ -223,9 +250,12 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
     const double r1 = rq.dot(e1), r2 = rq.dot(e2), det = d11 * d22 - d12 * d12;
     const double l1 = (d22 * r1 - d12 * r2) / det, l2 = (d11 * r2 - d12 * r1) / det;
     const Vec3 lambda(1.0 - l1 - l2, l1, l2);
-    const Vec3 v_wall = lambda[0] * surf.velocities_m_s[tri[0]] +
-                        lambda[1] * surf.velocities_m_s[tri[1]] +
-                        lambda[2] * surf.velocities_m_s[tri[2]];
+    const Sphere& sph = spheres_[static_cast<std::size_t>(deepest_surface)];
+    const Vec3 v_wall = sph.radius_m > 0.0
+                            ? Vec3(sph.velocity_m_s + sph.omega_rad_s.cross(deepest.point - sph.centre_m))
+                            : Vec3(lambda[0] * surf.velocities_m_s[tri[0]] +
+                                   lambda[1] * surf.velocities_m_s[tri[1]] +
+                                   lambda[2] * surf.velocities_m_s[tri[2]]);
     const double vn = (f.velocity_m_s[a] - v_wall).dot(n);
     Vec3 dv = Vec3::Zero();
     if (vn < 0.0) dv = -vn * n;

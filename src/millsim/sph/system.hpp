@@ -58,6 +58,14 @@ struct SphState {
   double wall_work_J = 0.0, wall_power_W = 0.0, initial_mechanical_J = 0.0;
 };
 
+// A surface that is a sphere (a ball): the no-penetration condition measures the distance to it
+// exactly rather than to its triangles. The owner keeps it current with the surface's nodes.
+struct Sphere {
+  Vec3 centre_m = Vec3::Zero();
+  double radius_m = 0.0;  // 0: not a sphere
+  Vec3 velocity_m_s = Vec3::Zero(), omega_rad_s = Vec3::Zero();
+};
+
 class SphSystem {
  public:
   // surfaces: the walls the boundary particles are attached to, in the order of their surface
@@ -79,6 +87,10 @@ class SphSystem {
   long long steps() const { return steps_; }
   long long neighbour_rebuilds() const { return rebuilds_; }
   std::size_t neighbour_pairs() const { return ff_.size() + fw_.size(); }
+  // The no-penetration limit of one surface, as a fraction of dp (default: the settings').
+  void set_penetration_limit(Index surface, double fraction_of_dp);
+  // Declares a surface a sphere, or updates it (before each step, with its nodes).
+  void set_sphere(Index surface, const Sphere& sphere);
   // Fluid particles put back in front of a wall by the no-penetration condition, since the start.
   long long wall_corrections() const { return wall_corrections_; }
   // The corrections of the last step, in fluid particle order; their forces are in the loads.
@@ -128,6 +140,8 @@ class SphSystem {
   // Derived per-particle quotients of the current evaluation (not state: recomputed each time).
   std::vector<double> volume_, inverse_density_, pressure_over_rho2_;
   std::vector<double> wall_mass_, wall_pressure_over_rho2_, wall_inverse_density_;
+  std::vector<double> penetration_limit_;  // per surface, fraction of dp
+  std::vector<Sphere> spheres_;            // per surface (radius 0: not a sphere)
   std::vector<WallGuardLoad> guard_;   // corrections of the last step
   std::vector<std::uint8_t> guarded_;  // per fluid particle, this step (scratch)
   std::vector<WallGuardLoad> guard_scratch_;

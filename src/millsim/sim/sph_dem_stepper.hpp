@@ -1,0 +1,54 @@
+// Multi-rate stepping of the balls (DEM) and the pulp (SPH) on one clock (docs/theory.md sec. 14).
+// One SPH step of Δt_s = n Δt holds n DEM steps of Δt. The fluid's load on the balls comes as two
+// half kicks (coupling::SphDemCoupling): before the first of the n DEM steps, from the SPH
+// evaluation at the start of the SPH step, and after the SPH step, from its evaluation at the end
+// (r-RESPA): the balls gain exactly the momentum the fluid's kick-drift-kick gives up. The SPH
+// step sees the balls where the n DEM steps left them.
+#pragma once
+
+#include <functional>
+
+#include "millsim/coupling/sph_dem.hpp"
+#include "millsim/dem/system.hpp"
+#include "millsim/sph/system.hpp"
+
+namespace millsim::sim {
+
+class SphDemStepper {
+ public:
+  // The systems are owned elsewhere and must outlive the stepper. dem_steps_per_sph_step >= 1.
+  SphDemStepper(dem::DemSystem& dem, sph::SphSystem& sph, coupling::SphDemCoupling& coupling,
+                int dem_steps_per_sph_step);
+
+  // The first evaluation of the fluid with the ball surfaces where the balls are (sph.initialise()
+  // is called here, after the other walls were placed), and the fluid's load on the balls.
+  void initialise();
+  // After a restore of both systems from a checkpoint: the fluid's load of the last SPH
+  // evaluation, recomputed from the restored state.
+  void restore_loads();
+
+  // One DEM step to the wall motion given; every n-th also the SPH step that ends with it.
+  // move_walls() runs just before the SPH step and places the SPH system's other walls at the
+  // step's end time.
+  void step(double wall_angle_rad, double wall_omega_rad_s, const std::function<void()>& move_walls);
+
+  int dem_steps_per_sph_step() const { return n_; }
+  double sph_dt_s() const { return n_ * dem_.dt_s(); }
+  // Whether the last step() ended an SPH step (the pulp's state is current).
+  bool sph_stepped() const { return sph_stepped_; }
+
+  struct Timing {
+    double dem_s = 0.0, sph_s = 0.0, coupling_s = 0.0;
+  };
+  const Timing& timing() const { return timing_; }
+
+ private:
+  dem::DemSystem& dem_;
+  sph::SphSystem& sph_;
+  coupling::SphDemCoupling& coupling_;
+  int n_ = 1;
+  bool sph_stepped_ = false;
+  Timing timing_;
+};
+
+}  // namespace millsim::sim

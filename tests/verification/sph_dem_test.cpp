@@ -1,0 +1,20 @@
+// Pulp and balls (cases/verification/sph-dem-*.toml; set-ups, references and gates in
+// src/millsim/sim/verification_sph_dem.cpp): buoyancy of a ball held fixed, the depth of a
+// floating ball, and the momentum of a ball and the fluid together.
+#include "../support/verification_case.hpp"
+
+namespace millsim {
+namespace {
+
+TEST(SphDem, BuoyancyOfABallHeldInLiquid) {
+  test::expect_verification_passes("sph-dem-buoyancy.toml", {});
+}
+TEST(SphDem, LightBallFloatsAtArchimedesDepth) {
+  test::expect_verification_passes("sph-dem-floating.toml", {});
+}
+TEST(SphDem, BallAndFluidMomentumConserved) {
+  test::expect_verification_passes("sph-dem-momentum.toml", {});
+}
+
+}  // namespace
+}  // namespace millsim
