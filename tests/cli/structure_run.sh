@@ -7,6 +7,7 @@ set -u
 bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+source "$src/tests/support/kill_and_resume.sh"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive  # a small mesh: one thread is fastest
 case="$src/cases/sala/structure.toml"
 # Coarse (about 100 elements: thick lining, 30 mm lifters, 30 mm elements, 60 mm long), so that
@@ -42,26 +43,9 @@ assert 'Name="von_mises_Pa"' in head and 'Name="displacement_m"' in head
 PY
 
 # Killed after its first checkpoint, then resumed: identical results and files.
-"$bin" run "$case" --out "$tmp/killed" "${args[@]}" --end-time 0.006 > /dev/null 2>&1 &
-pid=$!
-for _ in $(seq 3000); do [[ -f "$tmp/killed/checkpoint.bin" ]] && break; sleep 0.02; done
-kill -KILL $pid 2>/dev/null; wait $pid 2>/dev/null
-[[ -f "$tmp/killed/checkpoint.bin" ]] || fail "no checkpoint was written"
-if [[ ! -f "$tmp/killed/summary.json" ]]; then
-  "$bin" run --resume "$tmp/killed" --quiet > /dev/null 2> "$tmp/err" || fail "resume: $(cat "$tmp/err")"
-  /usr/bin/python3 - "$tmp/whole" "$tmp/killed" <<'PY' || fail "the resumed run differs"
-import json, sys
-a, b = sys.argv[1], sys.argv[2]
-sa, sb = json.load(open(f"{a}/summary.json")), json.load(open(f"{b}/summary.json"))
-machine = {"wall_time_s", "ball_steps_per_s", "element_steps_per_s", "threads", "restarts"}
-diff = [k for k in sa if k not in machine and sa[k] != sb.get(k)]
-assert not diff, f"summary keys differ: {diff}"
-for f in ["probes.csv", "energy.csv", "torque.csv", "series.pvd", "vtk/structure_000003.vtu"]:
-    assert open(f"{a}/{f}", "rb").read() == open(f"{b}/{f}", "rb").read(), f
-PY
-else
-  echo "the run finished before it was killed: resume not exercised this time"
-fi
+kill_and_resume_matches "$tmp/whole" "$tmp/killed" "ball_steps_per_s element_steps_per_s" \
+  "probes.csv energy.csv torque.csv series.pvd vtk/structure_000003.vtu" \
+  "$case" "${args[@]}" --end-time 0.006
 
 # A Gmsh mesh of a lining segment (cases/meshes/lining-segment.msh).
 "$bin" run "$case" --out "$tmp/gmsh" --quiet --set structure.mesh_file="../meshes/lining-segment.msh" \

@@ -293,16 +293,16 @@ Schema build() {
                 "pulp-lining coupling with the FE structure comes later)."));
   s.add(real("pulp.dp_m", "0.0075", "m", 1e-5, 1.0,
              "SPH particle spacing dp (initial lattice). Cost grows as dp⁻⁴ in 3-D.", true));
-  s.add(real("pulp.fill_fraction", "0.30", "-", 0.0, 1.0,
+  s.add(real("pulp.fill_fraction", "", "-", 0.0, 1.0,
              "Without balls: the pulp volume as a fraction of the mill's free inside volume "
-             "(drum less lifters). Used when `volume_l` is unset; with a charge use "
-             "`void_excess`.",
+             "(drum less lifters); unset: 0.30. Used when `volume_l` is unset; with a charge "
+             "use `void_excess`.",
              true));
-  s.add(real("pulp.void_excess", "0.10", "-", 0.0, 10.0,
+  s.add(real("pulp.void_excess", "", "-", 0.0, 10.0,
              "With a charge: the pulp fills the voids of the ball bed, φ/(1 − φ) times the balls' "
              "volume (φ = charge.bed_porosity), and this fraction of that volume more, which "
-             "stands above the bed (0.10: the interstitial filling U = 1.1). Used when "
-             "`volume_l` is unset."));
+             "stands above the bed; unset: 0.10 (the interstitial filling U = 1.1). Used when "
+             "`volume_l` is unset; without balls use `fill_fraction`."));
   s.add(positive("pulp.volume_l", "", "L", 1e9,
                  "Pulp volume in litres; overrides `fill_fraction` and `void_excess` when given."));
   s.add(real("pulp.charge_settle_time_s", "0.4", "s", 0.0, 100.0,

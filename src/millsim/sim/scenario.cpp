@@ -64,9 +64,9 @@ std::vector<Vec3> point_list(const config::Config& c, const std::string& key) {
 PulpSpec pulp(const config::Config& c) {
   PulpSpec p;
   p.enabled = c.boolean("pulp.enabled");
-  p.fill_fraction = c.real("pulp.fill_fraction");
+  if (c.is_set("pulp.fill_fraction")) p.fill_fraction = c.real("pulp.fill_fraction");
   if (c.is_set("pulp.volume_l")) p.volume_m3 = 1e-3 * c.real("pulp.volume_l");
-  p.void_excess = c.real("pulp.void_excess");
+  if (c.is_set("pulp.void_excess")) p.void_excess = c.real("pulp.void_excess");
   p.charge_settle_time_s = c.real("pulp.charge_settle_time_s");
   if (c.is_set("pulp.speed_of_sound_m_s")) p.speed_of_sound_m_s = c.real("pulp.speed_of_sound_m_s");
   sph::SphSettings& st = p.settings;

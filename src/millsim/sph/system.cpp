@@ -308,7 +308,7 @@ void SphSystem::rebuild_neighbours() {
   permute(shift_);
   bins_.build(fluid_.position_m, none);
 
-  const std::size_t nf = fluid_.size(), nw = walls_.size();
+  const std::size_t nf = fluid_.size();
   const double r2max = list_radius_m_ * list_radius_m_;
   // Two passes per list: count, then fill in the fixed order of the cell scan.
   auto build_list = [&](std::size_t count, const std::vector<Vec3>& from, const CellBins& bins,
@@ -338,9 +338,30 @@ void SphSystem::rebuild_neighbours() {
   const auto& xw = walls_.position_m;
   build_list(nf, xf, bins_, xf, true, ff_start_, ff_);
   build_list(nf, xf, wall_bins_, xw, false, fw_start_, fw_);
-  build_list(nw, xw, bins_, xf, false, wf_start_, wf_);
+  transpose_wall_lists();
   fluid_at_build_ = fluid_.position_m;
   wall_at_build_ = walls_.position_m;
+}
+
+// The boundary particles' lists are the fluid's lists transposed (the pair criterion is
+// symmetric), each in ascending fluid order, with the slot of each pair in the fluid's list: the
+// reaction on a boundary particle is then the sum of the pair terms the fluid's gather computed,
+// not a second evaluation of them.
+void SphSystem::transpose_wall_lists() {
+  const std::size_t nf = fluid_.size(), nw = walls_.size();
+  wf_start_.assign(nw + 1, 0);
+  for (Index w : fw_) ++wf_start_[static_cast<std::size_t>(w) + 1];
+  for (std::size_t w = 0; w < nw; ++w) wf_start_[w + 1] += wf_start_[w];
+  wf_.resize(fw_.size());
+  wf_slot_.resize(fw_.size());
+  std::vector<Index> fill(wf_start_.begin(), wf_start_.end() - 1);
+  for (std::size_t a = 0; a < nf; ++a)
+    for (Index k = fw_start_[a]; k < fw_start_[a + 1]; ++k) {
+      const Index slot = fill[static_cast<std::size_t>(fw_[k])]++;
+      wf_[slot] = static_cast<Index>(a);
+      wf_slot_[slot] = k;
+    }
+  wall_pair_acc_.assign(fw_.size(), Vec3::Zero());
 }
 
 void SphSystem::density_rates() {
@@ -548,8 +569,12 @@ void SphSystem::forces_with(const K& kernel) {
       const Index w = fw_[k];
       const Vec3 r = bins_.separation(xa, wp.position_m[w]);
       const double r2 = r.squaredNorm();
-      if (r2 >= support2) continue;
-      acc += wall_pair(a, w, r, r2, kernel.gradient_factor(std::sqrt(r2)));
+      if (r2 >= support2) {
+        wall_pair_acc_[k] = Vec3::Zero();
+        continue;
+      }
+      wall_pair_acc_[k] = wall_pair(a, w, r, r2, kernel.gradient_factor(std::sqrt(r2)));
+      acc += wall_pair_acc_[k];
     }
     // In 2-D the motion stays in the plane: the out-of-plane component is round-off, and left to
     // itself the compressed layer would buckle out of the plane.
@@ -557,19 +582,12 @@ void SphSystem::forces_with(const K& kernel) {
     f.acceleration_m_s2[a] = acc;
   });
 
-  // Reaction on the boundary particles, gathered per wall particle over the same pair function.
+  // Reaction on the boundary particles: the pair terms of the fluid's gather, summed per wall
+  // particle in a fixed order, so action and reaction are equal and opposite to the last bit.
   parallel_for(wp.size(), [&](std::size_t w) {
-    const Vec3& xw = wp.position_m[w];
     Vec3 force = Vec3::Zero();
-    for (Index k = wf_start_[w]; k < wf_start_[w + 1]; ++k) {
-      const Index a = wf_[k];
-      const Vec3 r = bins_.separation(f.position_m[a], xw);
-      const double r2 = r.squaredNorm();
-      if (r2 >= support2) continue;
-      const double F = kernel.gradient_factor(std::sqrt(r2));
-      force -=
-          f.mass_kg[a] * wall_pair(static_cast<std::size_t>(a), static_cast<Index>(w), r, r2, F);
-    }
+    for (Index k = wf_start_[w]; k < wf_start_[w + 1]; ++k)
+      force -= f.mass_kg[wf_[k]] * wall_pair_acc_[wf_slot_[k]];
     wp.force_N[w] = force;
   });
 }
@@ -783,6 +801,7 @@ void SphSystem::restore(SphState s) {
   fw_ = std::move(s.fw);
   wf_start_ = std::move(s.wf_start);
   wf_ = std::move(s.wf);
+  transpose_wall_lists();  // and the pair slots (the restored lists are these)
   fluid_at_build_ = std::move(s.fluid_at_build);
   wall_at_build_ = std::move(s.wall_at_build);
   shift_ = std::move(s.shift);

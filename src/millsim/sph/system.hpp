@@ -117,6 +117,7 @@ class SphSystem {
   void update_wall_kinematics(double dt_s);
   bool needs_rebuild() const;
   void rebuild_neighbours();
+  void transpose_wall_lists();
   void keep_fluid_in_front_of_walls(double dt_s);
   void density_rates();
   void forces();
@@ -135,6 +136,8 @@ class SphSystem {
   CellBins wall_bins_;  // boundary particles
   double list_radius_m_ = 0.0;
   std::vector<Index> ff_start_, ff_, fw_start_, fw_, wf_start_, wf_;
+  std::vector<Index> wf_slot_;        // per wf entry, the slot of the same pair in fw_
+  std::vector<Vec3> wall_pair_acc_;   // per fw slot: the wall's acceleration of the fluid particle
   std::vector<Vec3> fluid_at_build_, wall_at_build_;
   std::vector<Vec3> shift_;  // particle shifting displacement of the last evaluation
   // Derived per-particle quotients of the current evaluation (not state: recomputed each time).
