@@ -171,6 +171,11 @@ int main(int argc, char** argv) {
   post->add_option("--set", sets,
                    "Override an analysis key, e.g. --set analysis.settling_time_s=2");
   post->add_flag("--no-plots", no_plots, "Do not run tools/plot_run.py");
+  std::string compare_dir;
+  post->add_option("--compare", compare_dir,
+                   "Another run folder (e.g. the dry mill of the same charge): plot both runs' "
+                   "torque against angle and time side by side (compare_torque.png)")
+      ->check(CLI::ExistingDirectory);
 
   auto* keys = app.add_subcommand("keys", "Print the scenario input reference (Markdown)");
   bool verification_keys = false;
@@ -231,8 +236,9 @@ int main(int argc, char** argv) {
         const std::string script = std::string(MILLSIM_TOOLS_DIR) + "/plot_run.py";
         if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
           std::cerr << "millsim: plots skipped (" << script << " or /usr/bin/python3 not found)\n";
-        } else if (std::system(("/usr/bin/python3 '" + script + "' '" + run_dir + "'").c_str()) !=
-                   0) {
+        } else if (std::system(("/usr/bin/python3 '" + script + "' '" + run_dir + "'" +
+                                (compare_dir.empty() ? "" : " --compare '" + compare_dir + "'"))
+                                   .c_str()) != 0) {
           std::cerr << "millsim: plotting failed (see the message above); the analysis files are "
                        "written\n";
           return millsim::kExitRuntimeError;

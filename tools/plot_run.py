@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots of one millsim run folder: torque against time and against mill angle, and the energy terms.
 
-Usage: /usr/bin/python3 tools/plot_run.py RUN_DIR [--allow-missing]
+Usage: /usr/bin/python3 tools/plot_run.py RUN_DIR [--allow-missing] [--compare OTHER_RUN_DIR]
 
 Reads (DESIGN.md section 6):
   torque.csv            time_s,angle_deg,torque_Nm   the sampled (100 Hz) torque
@@ -16,7 +16,9 @@ Reads (DESIGN.md section 6):
                         <kind>_count,<kind>_energy_J,<kind>_fraction; first row the underflow bin
                         [0, min), last row the overflow bin [max, 1e300)   -> collisions.png
 Writes torque_time.png, torque_angle.png and energy.png into RUN_DIR, and probes.png,
-spectra.png and collisions.png where their CSV file is there.
+spectra.png and collisions.png where their CSV file is there. With --compare, also
+compare_torque.png: this run's torque against mill angle and time beside the other run's (the wet
+and the dry mill of one charge, say), each labelled with its scenario and mean torque.
 
 Exits with status 1 and a one-line message naming the missing or unreadable files; with
 --allow-missing it plots what it can and names what it skipped.
@@ -24,6 +26,7 @@ Exits with status 1 and a one-line message naming the missing or unreadable file
 
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -102,6 +105,53 @@ def plot_torque_angle(run_dir):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best")
     return save(fig, run_dir, "torque_angle.png")
+
+
+def run_label(run_dir):
+    """The run's scenario name and mean torque, from its summary.json (the folder name if none)."""
+    path = os.path.join(run_dir, "summary.json")
+    name = os.path.basename(os.path.normpath(run_dir))
+    try:
+        with open(path) as f:
+            s = json.load(f)
+    except (OSError, ValueError):
+        return name
+    scenario = os.path.splitext(os.path.basename(s.get("scenario", name)))[0]
+    mean = s.get("torque_mean_Nm")
+    pulp = s.get("torque_pulp_share_Nm")
+    text = f"{scenario} ({name})"
+    if isinstance(mean, (int, float)) and math.isfinite(mean):
+        text += f": mean {mean:.4g} N·m"
+    if isinstance(pulp, (int, float)) and math.isfinite(pulp):
+        text += f", pulp's share {pulp:.3g} N·m"
+    return text
+
+
+def plot_comparison(run_dir, other_dir):
+    """Two runs side by side (e.g. the wet and the dry mill of one charge): torque against mill
+    angle (180 bins) and against time."""
+    fig, (ax_a, ax_t) = plt.subplots(2, 1, figsize=(10, 8))
+    for k, d in enumerate((run_dir, other_dir)):
+        bins = read_table(os.path.join(d, "torque_by_angle.csv"),
+                          ("angle_deg", "torque_Nm", "samples"))
+        filled = np.isfinite(bins["torque_Nm"]) & (bins["samples"] > 0)
+        ax_a.plot(bins["angle_deg"][filled], bins["torque_Nm"][filled], ".-", lw=0.8, ms=3,
+                  color=f"C{k}", label=run_label(d))
+        sampled = read_table(os.path.join(d, "torque.csv"), ("time_s", "torque_Nm"))
+        ax_t.plot(sampled["time_s"], sampled["torque_Nm"], lw=0.8, color=f"C{k}",
+                  label=run_label(d))
+    ax_a.set_xlim(0.0, 360.0)
+    ax_a.set_xticks(np.arange(0.0, 361.0, 45.0))
+    ax_a.set_xlabel("mill angular position (°)")
+    ax_a.set_ylabel("drive torque (N·m)")
+    ax_a.set_title("Drive torque against mill angle")
+    ax_t.set_xlabel("time (s)")
+    ax_t.set_ylabel("drive torque (N·m)")
+    ax_t.set_title("Drive torque against time (samples)")
+    for ax in (ax_a, ax_t):
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    return save(fig, run_dir, "compare_torque.png")
 
 
 def plot_energy(run_dir):
@@ -264,6 +314,8 @@ def main(argv):
     parser.add_argument("run_dir", help="the run's output folder")
     parser.add_argument("--allow-missing", action="store_true",
                         help="plot what the files present allow instead of failing")
+    parser.add_argument("--compare", metavar="OTHER_RUN_DIR",
+                        help="also plot this run's torque beside another's (compare_torque.png)")
     args = parser.parse_args(argv)
     if not os.path.isdir(args.run_dir):
         print(f"plot_run.py: {args.run_dir}: no such folder", file=sys.stderr)
@@ -285,6 +337,11 @@ def main(argv):
         plots.append(plot_spectra)
     if os.path.isfile(os.path.join(args.run_dir, "collisions.csv")):
         plots.append(plot_collisions)
+    if args.compare:
+        if not os.path.isdir(args.compare):
+            print(f"plot_run.py: {args.compare}: no such folder (--compare)", file=sys.stderr)
+            return 1
+        plots.append(lambda d: plot_comparison(d, args.compare))
     for plot in plots:
         try:
             print(f"wrote {plot(args.run_dir)}")

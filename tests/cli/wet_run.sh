@@ -16,7 +16,8 @@ case="$src/cases/sala/wet-quick.toml"
 args=(--quiet --set mill.length_m=0.06 --set pulp.charge_settle_time_s=0.02
       --set drive.start_time_s=0 --set drive.ramp_time_s=0.002 --set analysis.settling_time_s=0.003
       --set output.vtk_interval_s=0.003 --set pulp.probe_interval_s=0.001
-      --set 'pulp.probe_points_m=[0.1, 0.0, 0.03]' --set checkpoint.interval_s=0.004)
+      --set 'pulp.probe_points_m=[0.1, 0.0, 0.03]' --set checkpoint.interval_s=0.004
+      --set output.torque_full_rate=true)
 
 "$bin" run "$case" --out "$tmp/whole" "${args[@]}" --end-time 0.01 > /dev/null 2> "$tmp/err" ||
   fail "wet run: $(cat "$tmp/err")"
@@ -51,6 +52,11 @@ kill_and_resume_matches "$tmp/whole" "$tmp/killed" \
   "ball_steps_per_s pulp_particle_steps_per_s time_split_s" \
   "probes.csv energy.csv torque.csv series.pvd vtk/pulp_000002.vtp vtk/balls_000002.vtp" \
   "$case" "${args[@]}" --end-time 0.01
+
+# `millsim post --compare`: the two runs' torque side by side (here the run and its resumed twin;
+# in use, the wet and the dry mill of one charge).
+"$bin" post "$tmp/whole" --compare "$tmp/killed" > "$tmp/out" 2>&1 || fail "post --compare: $(cat "$tmp/out")"
+[[ -s "$tmp/whole/compare_torque.png" ]] || fail "post --compare wrote no compare_torque.png"
 
 expect_input_error() {  # key, then arguments
   local key="$1"; shift
