@@ -322,6 +322,7 @@ void members(A& a, S& s) {
   a.field("shift", s.shift);
   a.field("guard", s.guard);
   a.field("wall_corrections", s.wall_corrections);
+  a.field("density_holds", s.density_holds);
   a.field("steps", s.steps);
   a.field("rebuilds", s.rebuilds);
   a.field("wall_work_J", s.wall_work_J);

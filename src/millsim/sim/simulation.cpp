@@ -1174,6 +1174,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     j["pulp_behind_wall_max_m"] = std::max(pulp->deepest_behind_wall_m(), 0.0);
     j["pulp_wall_corrections"] = sys.wall_corrections();
     j["pulp_neighbour_rebuilds"] = sys.neighbour_rebuilds();
+    j["pulp_density_holds"] = sys.density_holds();
     j["pulp_steps"] = sys.steps();
     if (leaked > 0)
       std::fprintf(stderr,

@@ -636,11 +636,46 @@ void SphSystem::step(double dt_s) {
   if (needs_rebuild()) rebuild_neighbours();
   density_rates();
   parallel_for(nf, [&](std::size_t a) { f.density_kg_m3[a] += dt_s * f.density_rate[a]; });
+  hold_particles_caught_between_walls();
   forces();
   parallel_for(nf, [&](std::size_t a) { f.velocity_m_s[a] += half * f.acceleration_m_s2[a]; });
   wall_work_J_ += half * (power_before + wall_power_W_);
   ++steps_;
   check_state(dt_s);
+}
+
+// A particle caught in a gap between two walls narrower than the kernel (a ball closing on the
+// shell or on another ball, at a resolution that cannot resolve the thin film between them)
+// cannot flow out of the gap: the walls' motion keeps compressing it through the continuity
+// equation. Such a particle, one with boundary particles of two or more surfaces within its
+// kernel, is held at the density limit instead of stopping the run (the lubrication pressure of
+// the film is beyond the resolution; the DEM contact carries the load). Any other particle
+// beyond the limit still stops the run (check_state). The count is kept (density_holds()).
+void SphSystem::hold_particles_caught_between_walls() {
+  const std::size_t nf = fluid_.size();
+  if (walls_.size() == 0) return;
+  const double rho0 = settings_.eos.rho0_kg_m3;
+  // Just inside the limit, so that the check after the step (|ρ/ρ₀ − 1| > limit) passes it.
+  const double hi = rho0 * (1.0 + settings_.max_density_variation * (1.0 - 1e-9));
+  const double support2 = settings_.support_m() * settings_.support_m();
+  Fluid& f = fluid_;
+  long long held = 0;
+  for (std::size_t a = 0; a < nf; ++a) {
+    if (!(f.density_kg_m3[a] > hi)) continue;
+    Index first = -1;
+    bool two = false;
+    for (Index k = fw_start_[a]; k < fw_start_[a + 1] && !two; ++k) {
+      const Index w = fw_[k];
+      if (bins_.separation(f.position_m[a], walls_.position_m[w]).squaredNorm() >= support2)
+        continue;
+      if (first < 0) first = walls_.surface[w];
+      two = walls_.surface[w] != first;
+    }
+    if (!two) continue;
+    f.density_kg_m3[a] = hi;
+    ++held;
+  }
+  density_holds_ += held;
 }
 
 void SphSystem::check_state(double dt_s) const {
@@ -770,6 +805,7 @@ SphState SphSystem::state() const {
   s.shift = shift_;
   s.guard = guard_;
   s.wall_corrections = wall_corrections_;
+  s.density_holds = density_holds_;
   s.steps = steps_;
   s.rebuilds = rebuilds_;
   s.wall_work_J = wall_work_J_;
@@ -814,6 +850,7 @@ void SphSystem::restore(SphState s) {
           "or triangle that does not exist");
   guard_ = std::move(s.guard);
   wall_corrections_ = s.wall_corrections;
+  density_holds_ = s.density_holds;
   steps_ = s.steps;
   rebuilds_ = s.rebuilds;
   wall_work_J_ = s.wall_work_J;

@@ -54,7 +54,7 @@ struct SphState {
   std::vector<Vec3> fluid_at_build, wall_at_build;
   std::vector<Vec3> shift;
   std::vector<WallGuardLoad> guard;
-  long long steps = 0, rebuilds = 0, wall_corrections = 0;
+  long long steps = 0, rebuilds = 0, wall_corrections = 0, density_holds = 0;
   double wall_work_J = 0.0, wall_power_W = 0.0, initial_mechanical_J = 0.0;
 };
 
@@ -93,6 +93,8 @@ class SphSystem {
   void set_sphere(Index surface, const Sphere& sphere);
   // Fluid particles put back in front of a wall by the no-penetration condition, since the start.
   long long wall_corrections() const { return wall_corrections_; }
+  // Particle-steps at which a particle caught between two walls was held at the density limit.
+  long long density_holds() const { return density_holds_; }
   // The corrections of the last step, in fluid particle order; their forces are in the loads.
   const std::vector<WallGuardLoad>& last_wall_corrections() const { return guard_; }
 
@@ -119,6 +121,7 @@ class SphSystem {
   void rebuild_neighbours();
   void transpose_wall_lists();
   void keep_fluid_in_front_of_walls(double dt_s);
+  void hold_particles_caught_between_walls();
   void density_rates();
   void forces();
   template <class K>
@@ -150,7 +153,7 @@ class SphSystem {
   std::vector<WallGuardLoad> guard_scratch_;
   std::vector<SurfaceLoad> loads_;
   std::vector<std::vector<Vec3>> node_forces_;
-  long long steps_ = 0, rebuilds_ = 0, wall_corrections_ = 0;
+  long long steps_ = 0, rebuilds_ = 0, wall_corrections_ = 0, density_holds_ = 0;
   double wall_work_J_ = 0.0, wall_power_W_ = 0.0, initial_mechanical_J_ = 0.0;
 };
 

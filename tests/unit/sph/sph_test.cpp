@@ -240,6 +240,55 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
   EXPECT_LT((sys.total_momentum() - expected).norm(), 1e-12 * (dt * g.force_N).norm());
 }
 
+// A particle caught between two walls (two surfaces within its kernel) beyond the density limit
+// is held at the limit and counted; one next to a single wall beyond it stops the run.
+TEST(SphSystem, ParticleCaughtBetweenTwoWallsIsHeldAtTheDensityLimit) {
+  const double dp = 0.01;
+  // Two boxes side by side, 1.5 dp apart: the gap between their facing walls.
+  const geometry::Surface left = test::box_surface(Vec3(-0.1, 0.0, -0.05), Vec3(0.0, 0.1, 0.05), "l");
+  const geometry::Surface right =
+      test::box_surface(Vec3(0.015, 0.0, -0.05), Vec3(0.115, 0.1, 0.05), "r");
+  LatticeSpec ls;
+  ls.dp_m = dp;
+  ls.dimension = 2;
+  ls.wall_depth_m = 0.03;
+  SphSettings st;
+  st.dimension = 2;
+  st.dp_m = dp;
+  st.eos.c0_m_s = 10.0;
+  st.gravity_m_s2 = Vec3::Zero();
+  st.domain_lower_m = Vec3(-0.2, -0.2, -0.05);
+  st.domain_upper_m = Vec3(0.3, 0.3, 0.05);
+  for (bool between : {true, false}) {
+    // The boundary particles of both boxes (their fluid lattices are not used), or of one only.
+    ls.seed_m = Vec3(-0.05, 0.05, 0.0);
+    WallParticles walls = build_lattice({&left}, ls).walls;
+    std::vector<const geometry::Surface*> surfaces{&left};
+    if (between) {
+      ls.seed_m = Vec3(0.065, 0.05, 0.0);
+      WallParticles w2 = build_lattice({&right}, ls).walls;
+      for (auto& s : w2.surface) s = 1;
+      walls.append(w2);
+      surfaces.push_back(&right);
+    }
+    Fluid f;
+    const double rho = 1000.0 * 1.2;  // 20 % compressed: beyond the 10 % limit
+    f.add(Vec3(0.0075, 0.05, 0.0), Vec3::Zero(), rho, 1000.0 * dp * dp);
+    // The walls here are boxes' outsides: their normals face away from the gap's particle, so
+    // the no-penetration condition is off for this test of the density alone.
+    st.penetration_limit = -1.0;
+    SphSystem sys(std::move(f), walls, surfaces, st);
+    sys.initialise();
+    if (between) {
+      sys.step(1e-5);
+      EXPECT_EQ(sys.density_holds(), 1);
+      EXPECT_NEAR(sys.fluid().density_kg_m3[0], 1000.0 * (1.0 + st.max_density_variation), 1e-6);
+    } else {
+      EXPECT_THROW(sys.step(1e-5), InstabilityError);
+    }
+  }
+}
+
 TEST(SphSystem, NonFiniteStateStopsWithDiagnosis) {
   SphSystem sys = periodic_box(7);
   sys.initialise();
