@@ -644,24 +644,31 @@ void SphSystem::step(double dt_s) {
   check_state(dt_s);
 }
 
-// A particle caught in a gap between two walls narrower than the kernel (a ball closing on the
-// shell or on another ball, at a resolution that cannot resolve the thin film between them)
-// cannot flow out of the gap: the walls' motion keeps compressing it through the continuity
-// equation. Such a particle, one with boundary particles of two or more surfaces within its
-// kernel, is held at the density limit instead of stopping the run (the lubrication pressure of
-// the film is beyond the resolution; the DEM contact carries the load). Any other particle
-// beyond the limit still stops the run (check_state). The count is kept (density_holds()).
+// Two states a weakly compressible fluid cannot resolve next to moving walls, held at the density
+// limit (pulp.max_density_variation) instead of stopping the run, and counted (density_holds()):
+// - Compression: a particle caught in a gap between two walls narrower than the kernel (a ball
+//   closing on the shell or on another ball, at a resolution that cannot resolve the thin film
+//   between them) cannot flow out of the gap, and the walls' motion keeps compressing it through
+//   the continuity equation: one with boundary particles of two or more surfaces within its
+//   kernel is held at ρ₀ (1 + limit). The film's lubrication pressure is beyond the resolution;
+//   the DEM contact carries the load.
+// - Tension: a particle next to a wall that pulls away from it (the wake of a ball) is held at
+//   ρ₀ (1 − limit), a pressure floor (a liquid cavitates rather than carry unbounded tension).
+// Any other particle beyond the limit still stops the run (check_state): in the open fluid it
+// means the flow is too fast for the speed of sound.
 void SphSystem::hold_particles_caught_between_walls() {
   const std::size_t nf = fluid_.size();
   if (walls_.size() == 0) return;
   const double rho0 = settings_.eos.rho0_kg_m3;
   // Just inside the limit, so that the check after the step (|ρ/ρ₀ − 1| > limit) passes it.
-  const double hi = rho0 * (1.0 + settings_.max_density_variation * (1.0 - 1e-9));
+  const double v = settings_.max_density_variation * (1.0 - 1e-9);
+  const double hi = rho0 * (1.0 + v), lo = rho0 * (1.0 - v);
   const double support2 = settings_.support_m() * settings_.support_m();
   Fluid& f = fluid_;
   long long held = 0;
   for (std::size_t a = 0; a < nf; ++a) {
-    if (!(f.density_kg_m3[a] > hi)) continue;
+    const double rho = f.density_kg_m3[a];
+    if (!(rho > hi) && !(rho < lo)) continue;
     Index first = -1;
     bool two = false;
     for (Index k = fw_start_[a]; k < fw_start_[a + 1] && !two; ++k) {
@@ -671,9 +678,13 @@ void SphSystem::hold_particles_caught_between_walls() {
       if (first < 0) first = walls_.surface[w];
       two = walls_.surface[w] != first;
     }
-    if (!two) continue;
-    f.density_kg_m3[a] = hi;
-    ++held;
+    if (rho > hi && two) {
+      f.density_kg_m3[a] = hi;
+      ++held;
+    } else if (rho < lo && first >= 0) {
+      f.density_kg_m3[a] = lo;
+      ++held;
+    }
   }
   density_holds_ += held;
 }

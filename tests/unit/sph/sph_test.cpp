@@ -241,7 +241,8 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
 }
 
 // A particle caught between two walls (two surfaces within its kernel) beyond the density limit
-// is held at the limit and counted; one next to a single wall beyond it stops the run.
+// is held at the limit and counted; one next to a single wall compressed beyond it stops the run,
+// and one in tension next to a wall is held at the lower limit.
 TEST(SphSystem, ParticleCaughtBetweenTwoWallsIsHeldAtTheDensityLimit) {
   const double dp = 0.01;
   // Two boxes side by side, 1.5 dp apart: the gap between their facing walls.
@@ -285,6 +286,14 @@ TEST(SphSystem, ParticleCaughtBetweenTwoWallsIsHeldAtTheDensityLimit) {
       EXPECT_NEAR(sys.fluid().density_kg_m3[0], 1000.0 * (1.0 + st.max_density_variation), 1e-6);
     } else {
       EXPECT_THROW(sys.step(1e-5), InstabilityError);
+      // In tension next to a wall it is held at the lower limit (a pressure floor).
+      SphSystem stretched(sys.fluid(), walls, surfaces, st);
+      stretched.mutable_fluid().density_kg_m3[0] = 800.0;
+      stretched.initialise();
+      stretched.step(1e-5);
+      EXPECT_EQ(stretched.density_holds(), 1);
+      EXPECT_NEAR(stretched.fluid().density_kg_m3[0], 1000.0 * (1.0 - st.max_density_variation),
+                  1e-6);
     }
   }
 }
