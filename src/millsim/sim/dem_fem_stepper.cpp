@@ -1,17 +1,9 @@
 #include "millsim/sim/dem_fem_stepper.hpp"
 
-#include <chrono>
-
 #include "millsim/core/error.hpp"
+#include "millsim/core/wall_clock.hpp"
 
 namespace millsim::sim {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 DemFemStepper::DemFemStepper(dem::DemSystem& dem, fem::FeSystem& fe,
                              coupling::DemFemContact& contact, DriveProfile drive, int substeps)
@@ -48,7 +40,7 @@ void DemFemStepper::step(double t_s, const std::function<void(double)>& on_subst
   const double dt_fe = dt / substeps_;
   geometry::Surface& surface = fe_.contact_surface();
   double torque = 0.0;
-  auto t0 = Clock::now();
+  auto t0 = WallClock::now();
   for (int k = 0; k < substeps_; ++k) {
     const double ta = t_s + k * dt_fe, tb = t_s + (k + 1) * dt_fe;
     surface.forces_N = held_N_;
@@ -59,16 +51,16 @@ void DemFemStepper::step(double t_s, const std::function<void(double)>& on_subst
   structure_torque_Nm_ = torque / substeps_;
   timing_.fem_s += seconds_since(t0);
   const double t_end = t_s + dt;
-  t0 = Clock::now();
+  t0 = WallClock::now();
   dem_.begin_step(drive_.angle_at(t_end), drive_.omega_at(t_end));
   timing_.dem_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   evaluate_coupling(t_end);
   timing_.coupling_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   dem_.end_step();
   timing_.dem_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   contact_.book_step(dem_.balls(), dt);
   timing_.coupling_s += seconds_since(t0);
 }

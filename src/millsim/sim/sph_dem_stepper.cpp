@@ -1,17 +1,9 @@
 #include "millsim/sim/sph_dem_stepper.hpp"
 
-#include <chrono>
-
 #include "millsim/core/error.hpp"
+#include "millsim/core/wall_clock.hpp"
 
 namespace millsim::sim {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 SphDemStepper::SphDemStepper(dem::DemSystem& dem, sph::SphSystem& sph,
                              coupling::SphDemCoupling& coupling, int dem_steps_per_sph_step)
@@ -31,22 +23,22 @@ void SphDemStepper::step(double wall_angle_rad, double wall_omega_rad_s,
                          const std::function<void()>& move_walls) {
   const long long phase = dem_.steps() % n_;
   const double dt_sph = sph_dt_s();
-  auto t0 = Clock::now();
+  auto t0 = WallClock::now();
   if (phase == 0) coupling_.kick(dem_.mutable_balls(), 0.5 * dt_sph, 0.0);
   timing_.coupling_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   dem_.step(wall_angle_rad, wall_omega_rad_s);
   timing_.dem_s += seconds_since(t0);
   sph_stepped_ = phase == n_ - 1;
   if (!sph_stepped_) return;
-  t0 = Clock::now();
+  t0 = WallClock::now();
   coupling_.move_surfaces(dem_.balls(), sph_);
   if (move_walls) move_walls();
   timing_.coupling_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   sph_.step(dt_sph);
   timing_.sph_s += seconds_since(t0);
-  t0 = Clock::now();
+  t0 = WallClock::now();
   coupling_.gather(sph_, dem_.balls());
   coupling_.kick(dem_.mutable_balls(), 0.5 * dt_sph, dt_sph);
   timing_.coupling_s += seconds_since(t0);
