@@ -45,7 +45,10 @@ struct Mesh {
 
   // Named face sets. "driven": the outer surface bolted to the shell, whose nodes follow the
   // prescribed rotation. "contact" (optional): the surfaces balls and pulp touch; without it the
-  // whole free boundary except "driven" is the contact surface.
+  // whole free boundary except "driven" is the contact surface. "axial_symmetry" (optional):
+  // faces on a plane normal to the mill axis (z) across which the structure continues by
+  // symmetry: their nodes keep their axial coordinate (a roller support, u_z = 0), so a slice
+  // of a long structure deforms in plane strain.
   std::map<std::string, std::vector<Face>> face_sets;
 
   std::size_t node_count() const { return nodes_m.size(); }
@@ -54,5 +57,6 @@ struct Mesh {
 
 inline constexpr const char* kDrivenSet = "driven";
 inline constexpr const char* kContactSet = "contact";
+inline constexpr const char* kAxialSymmetrySet = "axial_symmetry";
 
 }  // namespace millsim::fem

@@ -213,6 +213,22 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
       if (n >= 0) driven_[n] = 1;
   for (std::size_t n = 0; n < nn; ++n)
     if (driven_[n]) driven_nodes_.push_back(static_cast<Index>(n));
+  // Nodes on a symmetry plane normal to the axis keep their axial coordinate.
+  axial_fixed_.assign(nn, 0);
+  const auto sym = mesh_.face_sets.find(kAxialSymmetrySet);
+  const std::vector<Face>& symmetry_faces = sym == mesh_.face_sets.end() ? kNoFaces : sym->second;
+  for (const Face& f : symmetry_faces) {
+    const double z = mesh_.nodes_m[f.nodes[0]][2];
+    for (Index n : f.nodes) {
+      if (n < 0) continue;
+      if (std::abs(mesh_.nodes_m[n][2] - z) > 1e-9 * (1.0 + std::abs(z)))
+        throw Error(fmt::format("the structure mesh's face set \"{}\" has a face off a plane "
+                                "normal to the axis (node {} at z = {} m, node {} at z = {} m): "
+                                "a symmetry plane must be z = const",
+                                kAxialSymmetrySet, f.nodes[0], z, n, mesh_.nodes_m[n][2]));
+      axial_fixed_[n] = 1;
+    }
+  }
 
   // The contact surface: the named set, or the free boundary less the driven faces.
   std::vector<Face> faces;
@@ -222,6 +238,7 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
   } else {
     std::map<FaceKey, int> driven_keys;
     for (const Face& f : driven_faces) driven_keys[face_key(f)] = 1;
+    for (const Face& f : symmetry_faces) driven_keys[face_key(f)] = 1;  // cut planes: no wall
     for (const Face& f : boundary_faces(mesh_))
       if (!driven_keys.count(face_key(f))) faces.push_back(f);
   }
@@ -416,8 +433,10 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
       if (alpha > 0.0)
         f_damp = -alpha * mass_[n] * (v_[n] - omega_now_rad_s * Vec3::UnitZ().cross(x_[n]));
       a_[n] = (f + f_damp) / mass_[n];
+      if (axial_fixed_[n]) a_[n][2] = -v_[n][2] / dt_s;  // the roller's reaction: u_z, v_z = 0
       v_new_[n] = v_[n] + dt_s * a_[n];
       x_new_[n] = x_[n] + dt_s * v_new_[n];
+      if (axial_fixed_[n]) x_new_[n][2] = mesh_.nodes_m[n][2];
       w.mass_damping_J = -f_damp.dot(0.5 * (v_[n] + v_new_[n])) * dt_s;
     }
     const Vec3 v_mid = 0.5 * (v_[n] + v_new_[n]);
@@ -556,6 +575,16 @@ FeState FeSystem::state() const {
   s.acceleration_m_s2 = a_;
   s.von_mises_peak_Pa = vm_peak_;
   s.energy = energy_;
+  return s;
+}
+
+geometry::Surface FeSystem::reference_contact_surface() const {
+  geometry::Surface s;
+  s.name = surface_.name;
+  s.triangles = surface_.triangles;
+  for (Index n : surface_node_) s.nodes_m.push_back(mesh_.nodes_m[n]);
+  s.velocities_m_s.assign(s.nodes_m.size(), Vec3::Zero());
+  s.clear_forces();
   return s;
 }
 

@@ -105,6 +105,9 @@ class FeSystem {
   geometry::Surface& contact_surface() { return surface_; }
   const geometry::Surface& contact_surface() const { return surface_; }
   const std::vector<Index>& surface_nodes() const { return surface_node_; }
+  // The contact surface in the mesh's reference configuration, at rest (what is built over the
+  // structure, e.g. the pulp's lattice, so that it does not depend on the structure's state).
+  geometry::Surface reference_contact_surface() const;
   // The region (lining or lifter: its material) of each contact surface triangle.
   const std::vector<Region>& surface_regions() const { return surface_region_; }
 
@@ -136,6 +139,7 @@ class FeSystem {
   std::vector<Vec3> x_, v_, a_, f_int_;
   std::vector<char> driven_;
   std::vector<Index> driven_nodes_;
+  std::vector<char> axial_fixed_;  // nodes on an axial symmetry plane (u_z = 0)
 
   // Element forces by slot (8 per hexahedron, then 4 per tetrahedron), summed into nodes through
   // the node -> slot lists: no two threads write one node.

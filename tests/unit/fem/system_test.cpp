@@ -89,5 +89,36 @@ TEST(FeSystem, FreeBodyKeepsZeroMomentumAndTheLoadsImpulse) {
   EXPECT_NEAR((momentum() - Vec3(1e4, 2e3, 0) * 300 * dt).norm(), 0.0, 1e-9 * 1e4 * 300 * dt);
 }
 
+// Symmetry planes normal to the axis ("axial_symmetry"): their nodes keep their axial
+// coordinate whatever the load, the other directions move freely; the symmetry faces are no
+// contact surface; a face off a plane z = const is refused.
+TEST(FeSystem, AxialSymmetryPlanesHoldTheAxialCoordinate) {
+  test::Box box = test::box_mesh(4, 2, 1, Vec3(0.2, 0.1, 0.05));
+  auto& sets = box.mesh.face_sets;
+  sets[fem::kDrivenSet] = sets["x0"];
+  sets[fem::kAxialSymmetrySet] = sets["z0"];
+  sets[fem::kAxialSymmetrySet].insert(sets[fem::kAxialSymmetrySet].end(), sets["z1"].begin(),
+                                      sets["z1"].end());
+  fem::FeSettings settings;
+  settings.gravity_m_s2 = Vec3::Zero();
+  const fem::Material steel;
+  fem::FeSystem fe(box.mesh, steel, steel, settings);
+  fe.initialise(0.0, 0.0);
+  for (Index n : test::nodes_on_plane(box.mesh, 0, 0.2)) fe.applied_load_N[n] = Vec3(0.0, -1e5, 3e5);
+  for (int s = 0; s < 300; ++s) fe.step(fe.stable_dt_s(), 0.0, 0.0);
+  double sag = 0.0;
+  for (std::size_t n = 0; n < fe.node_count(); ++n) {
+    EXPECT_EQ(fe.positions_m()[n].z(), box.mesh.nodes_m[n].z()) << n;
+    EXPECT_EQ(fe.velocities_m_s()[n].z(), 0.0) << n;
+    sag = std::max(sag, box.mesh.nodes_m[n].y() - fe.positions_m()[n].y());
+  }
+  EXPECT_GT(sag, 1e-7);  // the load bends it in the plane
+  // The contact surface: the free boundary less the driven and the symmetry faces (y0, y1, x1).
+  EXPECT_EQ(fe.contact_surface().triangle_count(), 2u * (4 + 4 + 2));
+
+  box.mesh.face_sets[fem::kAxialSymmetrySet] = sets["x1"];  // planes x = const: not allowed
+  EXPECT_THROW(fem::FeSystem(box.mesh, steel, steel, settings), Error);
+}
+
 }  // namespace
 }  // namespace millsim
