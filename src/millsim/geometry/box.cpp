@@ -35,4 +35,13 @@ Surface surface_at_rest(const TriangleMesh& mesh) {
   return s;
 }
 
+TriangleMesh rectangle(const Vec3& origin_m, const Vec3& u_m, const Vec3& v_m,
+                       const std::string& name) {
+  TriangleMesh m;
+  m.name = name;
+  m.nodes_m = {origin_m, origin_m + u_m, origin_m + u_m + v_m, origin_m + v_m};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
 }  // namespace millsim::geometry

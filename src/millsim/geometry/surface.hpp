@@ -18,6 +18,9 @@ struct Surface {
   std::vector<Vec3> nodes_m;         // current node positions (lab frame)
   std::vector<Vec3> velocities_m_s;  // current node velocities (lab frame)
   std::vector<Vec3> forces_N;        // forces applied to the nodes by couplings (accumulated)
+  // Optional node accelerations (lab frame) for the SPH walls' pressure (Adami et al. 2012);
+  // empty: the SPH system takes them from the change of the velocities over its step.
+  std::vector<Vec3> accelerations_m_s2;
   std::vector<Triangle> triangles;
 
   std::size_t node_count() const { return nodes_m.size(); }

@@ -131,8 +131,13 @@ void SphSystem::update_wall_kinematics(double dt_s) {
     const Vec3 v_face = lam[0] * va + lam[1] * vb + lam[2] * vc;
     walls_.face_velocity_m_s[w] = v_face;
     const Vec3 v = v_face + d * n_dot;
-    walls_.acceleration_m_s2[w] =
-        dt_s > 0.0 ? Vec3((v - walls_.velocity_m_s[w]) / dt_s) : Vec3(Vec3::Zero());
+    if (!s.accelerations_m_s2.empty())
+      walls_.acceleration_m_s2[w] = lam[0] * s.accelerations_m_s2[t[0]] +
+                                    lam[1] * s.accelerations_m_s2[t[1]] +
+                                    lam[2] * s.accelerations_m_s2[t[2]];
+    else
+      walls_.acceleration_m_s2[w] =
+          dt_s > 0.0 ? Vec3((v - walls_.velocity_m_s[w]) / dt_s) : Vec3(Vec3::Zero());
     walls_.velocity_m_s[w] = v;
   });
 }
