@@ -1,6 +1,8 @@
 // Pulp and balls (cases/verification/sph-dem-*.toml; set-ups, references and gates in
 // src/millsim/sim/verification_sph_dem.cpp): buoyancy of a ball held fixed, the depth of a
-// floating ball, and the momentum of a ball and the fluid together.
+// floating ball, the momentum of a ball and the fluid together, and the Stokes-regime trend of a
+// settling sphere (the CI version of the ten Cate et al. 2002 validation,
+// scripts/validate_settling_sphere.sh).
 #include "../support/verification_case.hpp"
 
 namespace millsim {
@@ -14,6 +16,9 @@ TEST(SphDem, LightBallFloatsAtArchimedesDepth) {
 }
 TEST(SphDem, BallAndFluidMomentumConserved) {
   test::expect_verification_passes("sph-dem-momentum.toml", {});
+}
+TEST(SphDem, SettlingSpeedDoublesWithWeightInStokesRegime) {
+  test::expect_verification_passes("sph-dem-settling.toml", {});
 }
 
 }  // namespace

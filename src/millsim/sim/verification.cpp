@@ -82,11 +82,7 @@ geometry::Surface box_surface(const Vec3& lo, const Vec3& hi, const std::string&
 // triangles whose normal u × v points to the fluid side, at rest.
 geometry::Surface plate_surface(const Vec3& origin, const Vec3& u, const Vec3& v,
                                 const std::string& name) {
-  geometry::TriangleMesh m;
-  m.name = name;
-  m.nodes_m = {origin, origin + u, origin + u + v, origin + v};
-  m.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return geometry::surface_at_rest(m);
+  return geometry::surface_at_rest(geometry::rectangle(origin, u, v, name));
 }
 
 // Hydrostatic tank (Adami, Hu & Adams 2012, §4.1): liquid at rest in a closed tank keeps the
@@ -1036,7 +1032,8 @@ Report run(const config::Config& cfg) {
   if (!cfg.is_set("verification.case"))
     throw InputError("verification.case", "(missing)",
                      "one of sph_hydrostatic, sph_poiseuille, sph_dam_break, sph_drum_spin_up, "
-                     "sph_conservation, sph_dem_buoyancy, sph_dem_floating, sph_dem_momentum");
+                     "sph_conservation, sph_dem_buoyancy, sph_dem_floating, sph_dem_momentum, "
+                     "sph_dem_settling, sph_fem_plate");
   const std::string& name = cfg.string("verification.case");
   const int refine = static_cast<int>(cfg.integer("verification.refine"));
   const int dimension = static_cast<int>(cfg.integer("verification.dimension"));
@@ -1052,6 +1049,9 @@ Report run(const config::Config& cfg) {
   if (name == "sph_dem_buoyancy") return ball_buoyancy(spacings);
   if (name == "sph_dem_floating") return ball_floating(spacings);
   if (name == "sph_dem_momentum") return ball_momentum(spacings);
+  if (name == "sph_dem_settling") return ball_settling(spacings);
+  if (name == "sph_dem_settling_stokes") return ball_settling_stokes(spacings);
+  if (name == "sph_fem_plate") return elastic_plate(refine);
   return conservation(dimension, refine);
 }
 

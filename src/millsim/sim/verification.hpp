@@ -56,6 +56,16 @@ Report ball_floating(double spacings);
 // The depth a sphere of radius R floats at, density_ratio = rho_b / rho_f in (0, 1).
 double floating_depth(double R, double density_ratio);
 Report ball_momentum(double spacings);
+// The settling sphere of ten Cate et al. (2002), case E1: terminal speed against the measured.
+Report ball_settling(double spacings);
+// Its Stokes-regime trend (CI): in a four times more viscous liquid the speed doubles with the
+// excess weight.
+Report ball_settling_stokes(double spacings);
+
+// Pulp on the structure (SPH-FEM, docs/theory.md sec. 15): an elastic plate clamped at both
+// ends under a water column (O'Connor & Rogers 2021), its mid-span deflection against plate
+// theory.
+Report elastic_plate(int refine);
 
 // The closed tank of the conservation case (a dam break against the far wall), run for `steps`
 // steps on the current thread count: its state, for comparisons across thread counts.

@@ -9,6 +9,7 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/core/wall_clock.hpp"
 #include "millsim/coupling/sph_dem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/geometry/box.hpp"
@@ -333,6 +334,234 @@ Report ball_momentum(double spacings) {
                                 1.0 - b.velocity_m_s[0][0] / v0, 1e-3));
   rep.checks.push_back(
       at_most("fluid particles inside the ball (largest count)", static_cast<double>(inside), 0.0));
+  return rep;
+}
+
+// The settling sphere (ten Cate, Nieuwstad, Derksen & Van den Akker 2002, Phys. Fluids 14:4012,
+// case E1; docs/theory.md sec. 14): a nylon sphere released from rest in silicone oil in a closed
+// box sinks, accelerates and settles at a terminal speed. The fluid's hydrostatic pressure is
+// taken out analytically: with p = p' − ρ_f g·x the liquid moves under p' alone (no gravity in
+// the SPH fluid) and its hydrostatic force on the ball, Archimedes' buoyancy ρ_f V g (which
+// sph_dem_buoyancy verifies to 3 %), goes to the ball's weight: the ball falls under
+// g (ρ_p − ρ_f)/ρ_p with its full mass ρ_p V. In an incompressible liquid this is exact; here it
+// removes the hydrostatic compression, which at 1 % over the 160 mm box would need c₀ = 12.5 m/s
+// and a ten times smaller step, and which over the ball's travel would change ρ_f, and so the
+// excess weight (ρ_p − ρ_f) it falls under, by 2 %.
+namespace {
+
+struct Settling {
+  double diameter_m = 0.015;  // nylon sphere
+  double rho_ball_kg_m3 = 1120.0;
+  double rho_fluid_kg_m3 = 970.0;  // silicone oil
+  double viscosity_Pa_s = 0.373;
+  double width_m = 0.100;  // box 100 × 100 mm wide (x, z), 160 mm tall (y)
+  double height_m = 0.160;
+  double start_m = 0.1275;          // the sphere's centre above the bottom at release
+  double weight_factor = 1.0;       // multiplies the excess weight (ρ_p − ρ_f) V g
+  double c0_m_s = 0.0;              // sound speed; 0: settling_sound_speed_m_s()
+  double expected_speed_m_s = 0.0;  // in the step's acoustic limit; 0: Stokes' speed
+  double end_s = 1.0;               // the run's end
+  double window_s = 0.4;            // the terminal speed: mean over the last window_s of the run
+};
+
+// Stokes' terminal speed in unbounded liquid, u_s = (ρ_p − ρ_f) g d² / (18 μ).
+double stokes_speed_m_s(const Settling& c) {
+  return c.weight_factor * (c.rho_ball_kg_m3 - c.rho_fluid_kg_m3) * kStandardGravity_m_s2 *
+         c.diameter_m * c.diameter_m / (18.0 * c.viscosity_Pa_s);
+}
+
+// The sound speed: ten times Stokes' speed (an upper bound of the flow's), and a 1 % density
+// variation under the largest pressure the flow can hold up, the excess weight over the sphere's
+// cross-section, (4/3) (ρ_p − ρ_f) g R (five times Stokes' surface pressure 3μU/2R).
+double settling_sound_speed_m_s(const Settling& c) {
+  const double dp_flow_Pa = 4.0 / 3.0 * c.weight_factor * (c.rho_ball_kg_m3 - c.rho_fluid_kg_m3) *
+                            kStandardGravity_m_s2 * 0.5 * c.diameter_m;
+  return std::max(10.0 * stokes_speed_m_s(c), std::sqrt(dp_flow_Pa / (0.01 * c.rho_fluid_kg_m3)));
+}
+
+struct SettlingResult {
+  std::vector<double> t_s, speed_m_s, gap_m;  // after each SPH step: sinking speed, gap to bottom
+  double terminal_m_s = 0.0;                  // mean sinking speed over the window
+  double first_half_m_s = 0.0, second_half_m_s = 0.0;  // over the window's two halves
+  double peak_m_s = 0.0;                               // the largest sinking speed of the run
+  double gap_end_m = 0.0;  // gap between the sphere and the bottom at the end
+  double lateral_m = 0.0;  // sideways drift of the centre at the end
+  double dt_s = 0.0, c0_m_s = 0.0;
+  std::size_t fluid = 0, walls = 0, inside = 0;
+  long steps = 0;
+  double wall_s = 0.0;
+};
+
+SettlingResult run_settling(const Settling& c, double spacings) {
+  const double D = c.diameter_m, R = 0.5 * D;
+  const double dp = D / spacings;
+  const double W = c.width_m;
+  const Vec3 lo(0.0, 0.0, 0.0), hi(W, c.height_m, W);
+  const double g = kStandardGravity_m_s2;
+  const double excess = c.weight_factor * (c.rho_ball_kg_m3 - c.rho_fluid_kg_m3);
+  dem::Balls balls;
+  const Vec3 start(0.5 * W, c.start_m, 0.5 * W);
+  balls.add(start, R, c.rho_ball_kg_m3);
+  sph::SphSettings st = liquid_settings(dp, c.height_m, c.viscosity_Pa_s);
+  st.gravity_m_s2 = Vec3::Zero();
+  st.eos.rho0_kg_m3 = c.rho_fluid_kg_m3;
+  const double u_s = stokes_speed_m_s(c);
+  st.eos.c0_m_s = c.c0_m_s > 0.0 ? c.c0_m_s : settling_sound_speed_m_s(c);
+  BallTank t = ball_tank(lo, hi, hi[1], balls, st, false);
+  const double dt = t.sph->stable_dt_s(c.expected_speed_m_s > 0.0 ? c.expected_speed_m_s : u_s);
+  // One DEM step per SPH step: the ball touches nothing, and the fluid's load changes on the
+  // SPH step's scale.
+  const int n = 1;
+  const Vec3 g_ball(0.0, -g * excess / c.rho_ball_kg_m3, 0.0);
+  dem::DemSystem dem =
+      free_balls(balls, dt / n, g_ball, lo - Vec3::Constant(D), hi + Vec3::Constant(D));
+  dem.set_wall_motion(0.0, 0.0);
+  dem.initialise();
+  SphDemStepper stepper(dem, *t.sph, *t.coupling, n);
+  const auto t0 = WallClock::now();
+  stepper.initialise();
+  SettlingResult r;
+  r.dt_s = dt;
+  r.c0_m_s = st.eos.c0_m_s;
+  r.fluid = t.sph->fluid().size();
+  r.walls = t.sph->walls().size();
+  r.steps = std::lround(c.end_s / dt);
+  const double window_start_s = c.end_s - c.window_s, middle_s = c.end_s - 0.5 * c.window_s;
+  long in_window = 0, in_first = 0;
+  for (long k = 0; k < r.steps * n; ++k) {
+    stepper.step(0.0, 0.0, {});
+    if (!stepper.sph_stepped()) continue;
+    const double time = static_cast<double>(k + 1) * dt / n;
+    const dem::Balls& b = dem.balls();
+    const double speed = -b.velocity_m_s[0][1];
+    r.t_s.push_back(time);
+    r.speed_m_s.push_back(speed);
+    r.gap_m.push_back(b.position_m[0][1] - R);
+    r.peak_m_s = std::max(r.peak_m_s, speed);
+    r.inside = std::max(r.inside, t.coupling->fluid_inside(t.sph->fluid().position_m, b, 0.5 * dp));
+    if (time <= window_start_s) continue;
+    r.terminal_m_s += speed;
+    ++in_window;
+    if (time <= middle_s) {
+      r.first_half_m_s += speed;
+      ++in_first;
+    } else {
+      r.second_half_m_s += speed;
+    }
+  }
+  r.wall_s = seconds_since(t0);
+  r.terminal_m_s /= static_cast<double>(std::max(in_window, 1L));
+  r.first_half_m_s /= static_cast<double>(std::max(in_first, 1L));
+  r.second_half_m_s /= static_cast<double>(std::max(in_window - in_first, 1L));
+  const Vec3& x = dem.balls().position_m[0];
+  r.gap_end_m = x[1] - R;
+  r.lateral_m = std::hypot(x[0] - start[0], x[2] - start[2]);
+  return r;
+}
+
+std::string settling_line(const SettlingResult& r, const Settling& c, double spacings) {
+  const double re = c.rho_fluid_kg_m3 * r.terminal_m_s * c.diameter_m / c.viscosity_Pa_s;
+  return fmt::format(
+      "d = {:.3g} dp, {} fluid and {} boundary particles, c0 = {:.3g} m/s, {} steps of {:.3g} s "
+      "({:.0f} s wall): terminal speed (mean over {:.2f}-{:.2f} s) {:.4g} m/s (Re = {:.3g}; halves "
+      "{:.4g}, {:.4g}; peak {:.4g}); gap to the bottom at the end {:.3g} d, sideways drift "
+      "{:.2g} d",
+      spacings, r.fluid, r.walls, r.c0_m_s, r.steps, r.dt_s, r.wall_s, c.end_s - c.window_s,
+      c.end_s, r.terminal_m_s, re, r.first_half_m_s, r.second_half_m_s, r.peak_m_s,
+      r.gap_end_m / c.diameter_m, r.lateral_m / c.diameter_m);
+}
+
+}  // namespace
+
+// The measured terminal speed of case E1 (ten Cate et al. 2002, table 1: Re = 1.5).
+constexpr double kTenCateE1Speed_m_s = 0.038;
+
+// Case E1: the terminal speed is the mean sinking speed over the last 0.4 s of 1.2 s, when the
+// sphere has levelled off (at d = 6 dp by 0.7 s, after an overshoot at 0.44 s; docs/theory.md
+// sec. 14) and its gap to the bottom is still about 5 d.
+Report ball_settling(double spacings) {
+  Settling c;
+  c.end_s = 1.2;
+  c.window_s = 0.4;
+  const SettlingResult r = run_settling(c, spacings);
+  Report rep;
+  rep.title = fmt::format(
+      "A sphere settling in a viscous liquid (ten Cate et al. 2002, E1), 3-D, d = {:.3g} dp",
+      spacings);
+  rep.reference = fmt::format("measured terminal speed {} m/s (Stokes, unbounded: {:.4g} m/s)",
+                              kTenCateE1Speed_m_s, stokes_speed_m_s(c));
+  rep.lines.push_back(settling_line(r, c, spacings));
+  rep.series["t_s"] = r.t_s;
+  rep.series["speed_m_s"] = r.speed_m_s;
+  rep.series["gap_m"] = r.gap_m;
+  // The gate: within 10 % of the measurement.
+  rep.checks.push_back(
+      abs_at_most("u_T / u_measured - 1", r.terminal_m_s / kTenCateE1Speed_m_s - 1.0, 0.10));
+  // Levelled off: the window's two halves agree to 3 %, a third of the gate, so that the mean is
+  // a terminal speed and not a point on the way to it.
+  rep.checks.push_back(abs_at_most("u(second half) / u(first half) - 1",
+                                   r.second_half_m_s / r.first_half_m_s - 1.0, 0.03));
+  // Clear of the bottom: the gap at the end at least 2 d.
+  rep.checks.push_back(
+      at_least("gap to the bottom at the end / d", r.gap_end_m / c.diameter_m, 2.0));
+  rep.checks.push_back(at_most("fluid particles inside the ball (largest count)",
+                               static_cast<double>(r.inside), 0.0));
+  return rep;
+}
+
+// The Stokes-regime trend, the settling sphere's CI case: the sphere and box of E1 in a liquid
+// four times as viscous (1.49 Pa·s, Re ≈ 0.1), once under E1's excess weight and once under
+// twice it (g doubled for the sphere, ρ_p unchanged). Stokes flow is linear, unsteady phase and
+// walls included (the Basset and added-mass forces scale with the speed as the drag does), so
+// the mean sinking speed over 0.25-0.5 s after release doubles with the weight, whether or not
+// it has levelled off.
+Report ball_settling_stokes(double spacings) {
+  Settling c;
+  c.viscosity_Pa_s *= 4.0;
+  c.end_s = 0.5;
+  c.window_s = 0.25;
+  Settling heavy = c;
+  heavy.weight_factor = 2.0;
+  // The same sound speed and step for both: E1's weight's sound speed (its 1 % density variation
+  // is for a pressure five times Stokes' on the sphere, so the heavier run stays below 1 % too),
+  // and the heavier's speed in the acoustic limit.
+  c.c0_m_s = heavy.c0_m_s = settling_sound_speed_m_s(c);
+  c.expected_speed_m_s = heavy.expected_speed_m_s = stokes_speed_m_s(heavy);
+  const SettlingResult r1 = run_settling(c, spacings);
+  const SettlingResult r2 = run_settling(heavy, spacings);
+  const double ratio = r2.terminal_m_s / r1.terminal_m_s;
+  const double u_s = stokes_speed_m_s(c);
+  const double re1 = c.rho_fluid_kg_m3 * r1.terminal_m_s * c.diameter_m / c.viscosity_Pa_s;
+  const double re2 = 2.0 * re1;
+  Report rep;
+  rep.title = fmt::format(
+      "Stokes-regime trend of a settling sphere (ten Cate's E1 sphere and box, 4 times the "
+      "viscosity), 3-D, d = {:.3g} dp",
+      spacings);
+  rep.reference = fmt::format(
+      "Stokes: speed proportional to the excess weight; below Stokes' unbounded {:.4g} m/s", u_s);
+  rep.lines.push_back("weight x1: " + settling_line(r1, c, spacings));
+  rep.lines.push_back("weight x2: " + settling_line(r2, heavy, spacings));
+  rep.lines.push_back(fmt::format(
+      "speed ratio {:.4f} (Stokes 2; Oseen's (3/16) Re lowers it by {:.2g} %); u / u_Stokes = "
+      "{:.3f}",
+      ratio, 100.0 * (1.0 - (1.0 + 3.0 / 16.0 * re1) / (1.0 + 3.0 / 16.0 * re2)),
+      r1.terminal_m_s / u_s));
+  rep.series["t_s"] = r1.t_s;
+  rep.series["speed_m_s"] = r1.speed_m_s;
+  rep.series["speed_twice_weight_m_s"] = r2.speed_m_s;
+  // Linearity within 5 %: inertia (Oseen's (3/16) Re, Re ≈ 0.1 and 0.2) takes about 2 % off the
+  // ratio, and the lid, which the heavier sphere leaves twice as fast, adds about 2 % (Lorentz's
+  // (9/8) R/h for a sphere moving away from a wall, h ≈ 2.5 d against 2.7 d); the rest is margin.
+  rep.checks.push_back(abs_at_most("speed ratio / 2 - 1", 0.5 * ratio - 1.0, 0.05));
+  // Walls, the unsteady approach and inertia only slow the sphere: below Stokes' unbounded speed.
+  rep.checks.push_back(at_most("u / u_Stokes (weight x1)", r1.terminal_m_s / u_s, 1.0));
+  // And not over-damped: above half of it. At the terminal speed the side walls alone leave 0.69
+  // of it (the inscribed cylinder, Haberman & Sayre 1958, d/D = 0.15, an upper bound of their
+  // effect) and the lid 0.8 (1/(1 + 9/8 R/h) at h = 2.2 d).
+  rep.checks.push_back(at_least("u / u_Stokes (weight x1)", r1.terminal_m_s / u_s, 0.5));
+  rep.checks.push_back(at_most("fluid particles inside the ball (largest count)",
+                               static_cast<double>(std::max(r1.inside, r2.inside)), 0.0));
   return rep;
 }
 
