@@ -109,6 +109,10 @@ void print_info(const millsim::sim::Simulation& sim) {
                    i.pulp_ball_resolution, millsim::coupling::kMinBallDiameterInSpacings,
                    i.diameter_min_m / millsim::coupling::kMinBallDiameterInSpacings);
     }
+    if (sim.has_structure())
+      fmt::print(
+          "pulp-lining coupling SPH-FEM both ways: the pulp on the FE lining and lifters, a kick "
+          "of the SPH step's load at the first structure step of each SPH step\n");
   }
   fmt::print("steps               {} to t = {:.3g} s\n", i.steps, s.end_time_s);
   fmt::print(

@@ -53,6 +53,39 @@ kill_and_resume_matches "$tmp/whole" "$tmp/killed" \
   "probes.csv energy.csv torque.csv series.pvd vtk/pulp_000002.vtp vtk/balls_000002.vtp" \
   "$case" "${args[@]}" --end-time 0.01
 
+# The wet mill on the FE lining (pulp, balls and structure, all coupled): the same slice with a
+# steel lining of 30 mm hexahedra. The pulp presses on the lining (its kicks do work on it), the
+# coupled energy balance closes, no pulp crosses the deforming lining, the structure's probe rows
+# carry the pulp's pressures, and a run killed after a checkpoint and resumed gives the same
+# results and files.
+fe_args=("${args[@]}" --set 'structure.model="fe"' --set structure.lining_thickness_m=0.01
+         --set structure.element_size_m=0.03 --set structure.probe_interval_s=1e-4)
+"$bin" run "$case" --out "$tmp/fe" "${fe_args[@]}" --end-time 0.01 > /dev/null 2> "$tmp/err" ||
+  fail "wet run on the FE lining: $(cat "$tmp/err")"
+/usr/bin/python3 - "$tmp/fe" <<'PY' || fail "wet run on the FE lining: outputs"
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))
+assert s["completed"] and s["fe_elements"] > 0 and s["pulp_particles"] > 1000
+assert s["pulp_leaked"] == 0 and s["pulp_inside_balls"] == 0, (s["pulp_leaked"], s["pulp_inside_balls"])
+# The pulp rests on the lining: its weight does work on it as the lining sags (negative: the
+# lining pushes back), and its pressure at the bottom is that of the rigid mill's run.
+assert s["pulp_work_on_structure_J"] != 0.0
+assert 500 < s["pulp_pressure_mean_Pa"]["bottom"] < 4000, s["pulp_pressure_mean_Pa"]
+# Balls, pulp and structure together: the coupled balance to 1 % of the work supplied (the
+# 10 ms run starts with the pulp settling onto the charge).
+assert abs(s["energy_balance_error"]) < 0.01, s["energy_balance_error"]
+assert set(s["time_split_s"]) == {"dem", "fem", "dem_fem_coupling", "sph", "sph_dem_fem_coupling"}, s["time_split_s"]
+rows = list(csv.reader(open(f"{d}/probes.csv")))
+assert rows[0][:3] == ["time_s", "bottom_pressure_Pa", "pm0_pressure_Pa"], rows[0]
+assert "lifter0_top_von_mises_Pa" in rows[0], rows[0]
+assert len(rows) > 50 and float(rows[-1][1]) > 0.0, (len(rows), rows[-1][:3])
+PY
+kill_and_resume_matches "$tmp/fe" "$tmp/fe_killed" \
+  "ball_steps_per_s pulp_particle_steps_per_s time_split_s element_steps_per_s" \
+  "probes.csv energy.csv torque.csv series.pvd vtk/pulp_000002.vtp vtk/structure_000002.vtu" \
+  "$case" "${fe_args[@]}" --end-time 0.01
+
 # `millsim post --compare`: the two runs' torque side by side (here the run and its resumed twin;
 # in use, the wet and the dry mill of one charge).
 "$bin" post "$tmp/whole" --compare "$tmp/killed" > "$tmp/out" 2>&1 || fail "post --compare: $(cat "$tmp/out")"
@@ -66,7 +99,10 @@ expect_input_error() {  # key, then arguments
 }
 expect_input_error pulp.fill_fraction --set pulp.fill_fraction=0.3
 expect_input_error pulp.void_excess --set pulp.void_excess=9  # 10 x the voids: more than it holds
-expect_input_error structure.model --set 'structure.model="fe"'
+# The pulp on the FE lining runs with the charge only.
+"$bin" info "$src/cases/sala/water-only.toml" --set 'structure.model="fe"' > "$tmp/out" 2>&1
+[[ $? -eq 2 ]] && grep -q charge.enabled "$tmp/out" ||
+  fail "pulp on the FE lining without a charge: $(cat "$tmp/out")"
 "$bin" info "$case" --set mill.length_m=0.06 > "$tmp/out" 2>&1 || fail "info: $(cat "$tmp/out")"
 grep -q "pulp-ball coupling" "$tmp/out" || fail "info does not show the coupling: $(cat "$tmp/out")"
 grep -q "warning: the smallest ball is 2.67 pulp spacings" "$tmp/out" ||

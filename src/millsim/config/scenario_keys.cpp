@@ -289,8 +289,10 @@ Schema build() {
   // [pulp]
   s.add(boolean("pulp.enabled", "false",
                 "Fill the mill with pulp (SPH fluid): alone, or with the ball charge (the wet "
-                "mill, coupled both ways, docs/theory.md sec. 14). The mill is rigid (the "
-                "pulp-lining coupling with the FE structure comes later)."));
+                "mill, coupled both ways, docs/theory.md sec. 14). In the wet mill the lining "
+                "may be the FE structure (structure.model = \"fe\"): the pulp then presses on "
+                "the deforming lining and lifters and moves with them (sec. 15); the pulp alone "
+                "runs in the rigid mill."));
   s.add(real("pulp.dp_m", "0.0075", "m", 1e-5, 1.0,
              "SPH particle spacing dp (initial lattice). Cost grows as dp⁻⁴ in 3-D.", true));
   s.add(real("pulp.fill_fraction", "", "-", 0.0, 1.0,
@@ -362,7 +364,9 @@ Schema build() {
   }
   s.add(real("pulp.probe_interval_s", "0.01", "s", 0.0, 10.0,
              "Interval between rows of probes.csv (Shepard-interpolated pressure at the "
-             "probes; 100 Hz, the experiment's sampling rate). 0: every step.",
+             "probes; 100 Hz, the experiment's sampling rate). 0: every step. With the FE "
+             "structure the pressures are sampled at every SPH step and written in the "
+             "structure's probe rows (structure.probe_interval_s).",
              false));
 
   // [contact]
@@ -446,13 +450,16 @@ Schema build_verification() {
   Schema s;
   s.add(text("verification.case", "",
              {"sph_hydrostatic", "sph_poiseuille", "sph_dam_break", "sph_drum_spin_up",
-              "sph_conservation", "sph_dem_buoyancy", "sph_dem_floating", "sph_dem_momentum"},
+              "sph_conservation", "sph_dem_buoyancy", "sph_dem_floating", "sph_dem_momentum",
+              "sph_dem_settling", "sph_dem_settling_stokes", "sph_fem_plate"},
              "The verification case: the hydrostatic tank (Adami et al. 2012), plane Poiseuille "
              "flow started from rest (Morris et al. 1997), the dam break (Martin & Moyce 1952), "
              "the spin-up of a filled drum (series solution), mass and momentum conservation "
              "(docs/theory.md sec. 13); and of the pulp with balls: the buoyancy of a ball held "
-             "fixed, the depth of a floating ball, and the momentum of a ball moving through "
-             "liquid (sec. 14)."));
+             "fixed, the depth of a floating ball, the momentum of a ball moving through liquid "
+             "and the terminal speed of a sphere settling in a viscous liquid (ten Cate et al. "
+             "2002) with its Stokes-regime trend (sec. 14); and of the pulp on the structure: "
+             "an elastic plate under a water column (O'Connor & Rogers 2021, sec. 15)."));
   s.add(integer("verification.refine", "1", 1, 8,
                 "Divides the case's particle spacing by this factor: 1 is the resolution the "
                 "tests run in CI; 2 and more are the finer runs (cost ∝ refine³ in 2-D, refine⁴ "
@@ -460,9 +467,10 @@ Schema build_verification() {
   s.add(integer("verification.dimension", "2", 2, 3,
                 "sph_dam_break and sph_conservation: 2 (a slice) or 3 (a channel or box)."));
   s.add(real("verification.ball_spacings", "6", "-", 2.5, 16.0,
-             "sph_dem_*: SPH particle spacings across the ball's diameter (20 mm), multiplied "
-             "by `refine`. 6 is the resolution the pulp-ball coupling is stated for "
-             "(docs/theory.md sec. 14); cost grows as its fourth power."));
+             "sph_dem_*: SPH particle spacings across the ball's diameter (20 mm; 15 mm in "
+             "sph_dem_settling*), multiplied by `refine`. 6 is the resolution the pulp-ball "
+             "coupling is stated for (docs/theory.md sec. 14); cost grows as its fourth "
+             "power."));
   s.add(text("verification.kernel", "\"wendland_c2\"", {"wendland_c2", "cubic_spline"},
              "sph_hydrostatic: the smoothing kernel (Wendland C2 at h = 1.5 dp, the cubic spline "
              "at h = 1.3 dp)."));

@@ -277,6 +277,11 @@ void members(A& a, S& r) {
   a.field("pulp_torque_integral_Nms", r.pulp_torque_integral_Nms);
   a.field("pulp_torque_window_s", r.pulp_torque_window_s);
   a.field("pulp_work_on_balls_J", r.pulp_work_on_balls_J);
+  a.field("pulp_structure_wall_m", r.pulp_structure_wall_m);
+  a.field("pulp_structure_wall_velocity_m_s", r.pulp_structure_wall_velocity_m_s);
+  a.field("pulp_structure_body_m", r.pulp_structure_body_m);
+  a.field("pulp_structure_omega_rad_s", r.pulp_structure_omega_rad_s);
+  a.field("pulp_work_on_structure_J", r.pulp_work_on_structure_J);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, sph::Fluid>

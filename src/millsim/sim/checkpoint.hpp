@@ -30,7 +30,8 @@ namespace millsim::sim {
 // 4: the pulp (SPH fluid, boundary particles, neighbour lists) and its probes.
 // 5: the pulp's no-penetration corrections of the last step and their count.
 // 6: the wet mill (the pulp's work on the balls), the pulp's probe and torque averages.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 6;
+// 7: the wet mill on the FE structure (the pulp's work on the structure).
+inline constexpr std::uint32_t kCheckpointFormatVersion = 7;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 
@@ -70,6 +71,9 @@ struct RunState {
   long long pulp_probe_samples = 0;
   double pulp_torque_integral_Nms = 0.0, pulp_torque_window_s = 0.0;
   double pulp_work_on_balls_J = 0.0;  // the wet mill: the pulp's work on the balls
+  // The wet mill on the FE structure: the pulp's copy of the structure surface.
+  std::vector<Vec3> pulp_structure_wall_m, pulp_structure_wall_velocity_m_s, pulp_structure_body_m;
+  double pulp_structure_omega_rad_s = 0.0, pulp_work_on_structure_J = 0.0;
 };
 
 struct Checkpoint {

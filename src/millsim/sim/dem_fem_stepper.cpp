@@ -44,11 +44,15 @@ void DemFemStepper::step(double t_s, const std::function<void(double)>& on_subst
   for (int k = 0; k < substeps_; ++k) {
     const double ta = t_s + k * dt_fe, tb = t_s + (k + 1) * dt_fe;
     surface.forces_N = held_N_;
+    const bool kick = kick_ && k == 0;
+    if (kick) kick_->apply_kick(surface, kick_s_, dt_fe);
     fe_.step(dt_fe, drive_.angle_at(tb), drive_.omega_at(ta));
+    if (kick) kick_->book_kick(surface, kick_s_);
     torque += fe_.drive_torque_Nm();
     if (on_substep) on_substep(ta);
   }
   structure_torque_Nm_ = torque / substeps_;
+  kick_ = nullptr;
   timing_.fem_s += seconds_since(t0);
   const double t_end = t_s + dt;
   t0 = WallClock::now();

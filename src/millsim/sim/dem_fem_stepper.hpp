@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "millsim/coupling/dem_fem.hpp"
+#include "millsim/coupling/sph_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/sim/drive.hpp"
@@ -36,6 +37,13 @@ class DemFemStepper {
   // sub-step that started at t_a (probes).
   void step(double t_s, const std::function<void(double)>& on_substep = {});
 
+  // The pulp's kick on the structure (coupling::SphFemCoupling::apply_kick, kick_s seconds of
+  // its held load) in the first sub-step of the next step() only.
+  void kick_next_step(coupling::SphFemCoupling* pulp, double kick_s) {
+    kick_ = pulp;
+    kick_s_ = kick_s;
+  }
+
   int substeps() const { return substeps_; }
   // The structure's drive torque averaged over the last macro step's sub-steps (N m).
   double structure_drive_torque_Nm() const { return structure_torque_Nm_; }
@@ -54,6 +62,8 @@ class DemFemStepper {
   DriveProfile drive_;
   int substeps_ = 1;
   std::vector<Vec3> held_N_;  // coupling loads on the surface nodes, held over the sub-steps
+  coupling::SphFemCoupling* kick_ = nullptr;
+  double kick_s_ = 0.0;
   double structure_torque_Nm_ = 0.0;
   Timing timing_;
 };

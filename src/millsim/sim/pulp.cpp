@@ -20,7 +20,8 @@ constexpr double kSoundSpeedFactor = 10.0;
 
 }  // namespace
 
-PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls) {
+PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls,
+                     const geometry::Surface* structure) {
   geometry::DrumSpec spec = s.drum;
   geometry::MillMeshes m;
   try {
@@ -34,10 +35,12 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
                      "true with pulp.enabled = true: the pulp needs a closed drum");
   m.shell.name = "shell";
   m.end_walls.name = "end_walls";
-  body_.push_back(m.shell);
-  if (!m.lifters.triangles.empty()) {
-    m.lifters.name = "lifters";
-    body_.push_back(m.lifters);
+  if (!structure) {
+    body_.push_back(m.shell);
+    if (!m.lifters.triangles.empty()) {
+      m.lifters.name = "lifters";
+      body_.push_back(m.lifters);
+    }
   }
   body_.push_back(m.end_walls);
   for (const auto& b : body_) {
@@ -69,8 +72,13 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
   ls.dimension = 3;
   ls.wall_depth_m = st.support_m();
   ls.seed_m = Vec3(0.0, 0.0, 0.5 * length_m_);
-  std::vector<const geometry::Surface*> ptrs;
-  for (const auto& surf : surfaces_) ptrs.push_back(&surf);
+  if (structure) {
+    // The FE lining and lifters: the pulp's copy of the structure's contact surface comes first.
+    structure_ = std::make_unique<coupling::SphFemCoupling>(*structure, 0.0, 0.0, 0);
+    mill_surfaces_.push_back(&structure_->wall());
+  }
+  for (const auto& surf : surfaces_) mill_surfaces_.push_back(&surf);
+  std::vector<const geometry::Surface*> ptrs = mill_surfaces_;
   sph::Lattice lattice = sph::build_lattice(ptrs, ls);
   double volume = p.volume_m3 > 0.0 ? p.volume_m3 : 0.0;
   std::string volume_key = p.volume_m3 > 0.0 ? "pulp.volume_l" : "pulp.fill_fraction";
@@ -81,7 +89,7 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
     cs.dp_m = dp;
     cs.wall_depth_m = st.support_m();
     balls_ = std::make_unique<coupling::SphDemCoupling>(*balls, cs,
-                                                        static_cast<Index>(surfaces_.size()));
+                                                        static_cast<Index>(ptrs.size()));
     lattice.fluid_points_m = balls_->outside_balls(lattice.fluid_points_m, *balls);
     lattice.walls.append(balls_->wall_particles());
     for (const auto& surf : balls_->surfaces()) ptrs.push_back(&surf);
@@ -158,7 +166,15 @@ void PulpModel::step(double dt_s, double angle_rad, double omega_rad_s) {
 double PulpModel::drive_torque_Nm() const {
   double t = 0.0;
   const auto& loads = sph_->surface_loads();
-  for (std::size_t k = 0; k < surfaces_.size(); ++k) t -= loads[k].torque_z_Nm;
+  for (std::size_t k = structure_ ? 1 : 0; k < mill_surfaces_.size(); ++k)
+    t -= loads[k].torque_z_Nm;
+  return t;
+}
+
+double PulpModel::mill_torque_Nm() const {
+  double t = 0.0;
+  const auto& loads = sph_->surface_loads();
+  for (std::size_t k = 0; k < mill_surfaces_.size(); ++k) t -= loads[k].torque_z_Nm;
   return t;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "millsim/coupling/sph_dem.hpp"
+#include "millsim/coupling/sph_fem.hpp"
 #include "millsim/dem/balls.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/sim/scenario.hpp"
@@ -26,8 +27,11 @@ class PulpModel {
   // gravity, and picks the speed of sound and time step for the drive speed omega_rad_s. With
   // balls (the wet mill), each ball is a wall of the pulp too (coupling::SphDemCoupling) and the
   // pulp fills the space around them, from the bottom up, to (1 + pulp.void_excess) times the
-  // bed's voids unless pulp.volume_l is given.
-  PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls = nullptr);
+  // bed's voids unless pulp.volume_l is given. With an FE structure (structure: its contact
+  // surface, current, at drive angle 0), the lining and lifters are the structure's deforming
+  // surface (coupling::SphFemCoupling) and only the end walls are rigid.
+  PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* balls = nullptr,
+            const geometry::Surface* structure = nullptr);
 
   const sph::SphSystem& system() const { return *sph_; }
   sph::SphSystem& mutable_system() { return *sph_; }
@@ -38,12 +42,19 @@ class PulpModel {
   void initialise(double angle_rad, double omega_rad_s);
   // One SPH step to the time at which the mill stands at angle_rad turning at omega_rad_s.
   void step(double dt_s, double angle_rad, double omega_rad_s);
-  // The mill's walls turned to angle_rad at omega_rad_s (before an SPH step the wet mill's
+  // The mill's rigid walls turned to angle_rad at omega_rad_s (before an SPH step the wet mill's
   // stepper makes).
   void move_walls(double angle_rad, double omega_rad_s);
-  // Torque about the mill axis the drive supplies against the pulp, last evaluation (the mill's
-  // walls only: what the pulp does to the balls reaches the drive through the balls).
+  // Torque about the mill axis the drive supplies against the pulp through the rigid walls, last
+  // evaluation (what the pulp does to the balls and to the FE structure reaches the drive
+  // through them).
   double drive_torque_Nm() const;
+  // The moment about the axis of the pulp's load on all of the mill's walls, rigid and FE: the
+  // pulp's share of the drive torque.
+  double mill_torque_Nm() const;
+  // The pulp-structure coupling (null for a rigid mill).
+  coupling::SphFemCoupling* structure_coupling() { return structure_.get(); }
+  const coupling::SphFemCoupling* structure_coupling() const { return structure_.get(); }
   // The pulp-ball coupling (null without balls).
   coupling::SphDemCoupling* ball_coupling() { return balls_.get(); }
   const coupling::SphDemCoupling* ball_coupling() const { return balls_.get(); }
@@ -58,12 +69,14 @@ class PulpModel {
   double deepest_behind_wall_m() const;
   // Pulp particles more than dp/2 inside a ball (through its wall); 0 without balls.
   std::size_t inside_balls(const dem::Balls& balls) const;
-  // The walls as one triangle set in the lab frame, with the surface index per node (VTK).
-  const std::vector<geometry::Surface>& surfaces() const { return surfaces_; }
+  // The mill's walls in the SPH system's surface order (the structure's first), lab frame.
+  const std::vector<const geometry::Surface*>& mill_surfaces() const { return mill_surfaces_; }
 
  private:
   std::vector<geometry::TriangleMesh> body_;   // mill frame
-  std::vector<geometry::Surface> surfaces_;    // lab frame, current
+  std::vector<geometry::Surface> surfaces_;    // lab frame, current (the rigid walls)
+  std::unique_ptr<coupling::SphFemCoupling> structure_;
+  std::vector<const geometry::Surface*> mill_surfaces_;  // SPH order: structure, rigid walls
   std::unique_ptr<coupling::SphDemCoupling> balls_;
   double ball_resolution_ = 0.0;
   std::unique_ptr<sph::SphSystem> sph_;

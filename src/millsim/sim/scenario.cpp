@@ -213,10 +213,11 @@ Scenario build_scenario(const config::Config& c) {
     throw InputError("pulp.void_excess", fmt::format("{}", s.pulp.void_excess),
                      "unset without a charge (charge.enabled = false): the pulp alone is given "
                      "by pulp.fill_fraction or pulp.volume_l");
-  if (s.pulp.enabled && s.structure.fe)
-    throw InputError("structure.model", "\"fe\"",
-                     "\"rigid\" with pulp.enabled = true: the pulp-lining coupling (SPH-FEM) "
-                     "is not part of this version");
+  if (s.pulp.enabled && s.structure.fe && !s.charge_enabled)
+    throw InputError("charge.enabled", "false",
+                     "true with pulp.enabled = true and structure.model = \"fe\": the pulp on "
+                     "the FE lining runs in the wet mill, with the charge (the pulp alone runs in "
+                     "the rigid mill)");
   if (s.pulp.enabled && !s.liner_stl.empty())
     throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
                      "empty with pulp.enabled = true: the pulp's walls are built from the "

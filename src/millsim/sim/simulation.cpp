@@ -98,7 +98,12 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
 
 void Simulation::build_pulp() {
   const Scenario& s = scenario_;
-  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, dem_ ? &dem_->balls() : nullptr);
+  // Over the FE structure the pulp is built on its reference configuration, so that a resumed
+  // run builds the same boundary particles as the run it continues.
+  std::optional<geometry::Surface> lining;
+  if (fe_) lining = fe_->reference_contact_surface();
+  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, dem_ ? &dem_->balls() : nullptr,
+                                      lining ? &*lining : nullptr);
   const sph::SphSystem& sys = pulp_->system();
   info_.pulp_particles = sys.fluid().size();
   info_.pulp_wall_particles = sys.walls().size();
@@ -142,12 +147,23 @@ void Simulation::settle_charge_for_pulp(const RunOptions& options) {
   dem::DemSystem& dem = *dem_;
   const long long steps = std::llround(s.pulp.charge_settle_time_s / dem.dt_s());
   if (steps > 0) {
-    dem.set_wall_motion(0.0, 0.0);
-    dem.initialise();
+    // With the FE structure the balls settle on the lining (DEM-FEM, the mill at rest).
+    std::optional<DemFemStepper> on_structure;
+    if (fe_) {
+      fe_->initialise(0.0, 0.0);
+      on_structure.emplace(dem, *fe_, *contact_, DriveProfile{0.0, 0.0, 0.0}, fe_substeps_);
+      on_structure->initialise(0.0);
+    } else {
+      dem.set_wall_motion(0.0, 0.0);
+      dem.initialise();
+    }
     auto last = std::chrono::steady_clock::now();
     for (long long k = 1; k <= steps; ++k) {
       if (options.stop_requested && options.stop_requested->load()) break;
-      dem.step(0.0, 0.0);
+      if (on_structure)
+        on_structure->step(static_cast<double>(k - 1) * dem.dt_s());
+      else
+        dem.step(0.0, 0.0);
       const auto now = std::chrono::steady_clock::now();
       if (options.progress &&
           (std::chrono::duration<double>(now - last).count() >= s.output.progress_interval_s ||
@@ -161,8 +177,20 @@ void Simulation::settle_charge_for_pulp(const RunOptions& options) {
     dem::DemState st = dem.state();
     st.steps = 0;
     dem.restore(std::move(st));
+    if (fe_) {
+      fem::FeState fs = fe_->state();
+      fs.steps = 0;
+      fs.time_s = 0.0;
+      fe_->restore(std::move(fs));
+      structure_settled_ = true;
+    }
   }
-  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, &dem.balls());
+  std::optional<geometry::Surface> lining;
+  if (fe_) lining = fe_->reference_contact_surface();
+  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, &dem.balls(),
+                                      lining ? &*lining : nullptr);
+  // The pulp's copy of the lining where the charge left it.
+  if (fe_) pulp_->structure_coupling()->place_wall(fe_->contact_surface(), 0.0);
   if (pulp_->system().fluid().size() != info_.pulp_particles ||
       pulp_->system().walls().size() != info_.pulp_wall_particles)
     throw Error(fmt::format("the pulp around the settled charge has {} particles and {} boundary "
@@ -415,6 +443,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   std::optional<SphDemStepper> wet_stepper;
   if (wet)
     wet_stepper.emplace(*dem, pulp_->mutable_system(), *pulp_->ball_coupling(), pulp_dem_steps_);
+  // The pulp on the FE structure (SPH-FEM): its kick joins the balls' load on the structure.
+  coupling::SphFemCoupling* pulp_on_structure = pulp ? pulp->structure_coupling() : nullptr;
   const fs::path out = options.out_dir;
   std::error_code ec;
   fs::create_directories(out / "vtk", ec);
@@ -476,6 +506,12 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (wet_stepper) {
       wet_stepper->restore_loads();
       pulp->ball_coupling()->set_work_on_balls_J(c.run.pulp_work_on_balls_J);
+    }
+    if (pulp_on_structure) {
+      pulp_on_structure->restore({rs.pulp_structure_wall_m, rs.pulp_structure_wall_velocity_m_s,
+                                  rs.pulp_structure_body_m, rs.pulp_structure_omega_rad_s,
+                                  rs.pulp_work_on_structure_J});
+      pulp_on_structure->gather(pulp->system());
     }
     if (contact != nullptr) {
       if (!c.has_contact)
@@ -572,8 +608,14 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   // The coupled mill as one system: the work of the drives (rigid walls and the structure's
   // driven surface) and of gravity on the structure, less everything stored and dissipated. The
   // two sides' views of the contact work cancel up to the multi-rate exchange error.
+  // (The pulp's work on the structure is part of the structure's coupling work but not of the
+  // exchange with the balls: for balls and structure the pulp is an outside supplier, like the
+  // drive.)
   auto exchange_J = [&] {
-    return contact ? contact->energy().work_on_balls_J + fe->energy().coupling_work_J : 0.0;
+    if (!contact) return 0.0;
+    double x = contact->energy().work_on_balls_J + fe->energy().coupling_work_J;
+    if (pulp_on_structure) x -= pulp_on_structure->work_on_structure_J();
+    return x;
   };
   auto total_supplied_J = [&] {
     double w = dem ? dem->energy().drive_work_J : 0.0;
@@ -613,9 +655,16 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   // One probes.csv row: von Mises stress and equivalent strain of the probe's element, and its
   // node's acceleration in the mill frame (what an accelerometer on the shell reads, gravity
   // excluded).
+  // With the FE structure and the pulp, the structure's rows carry the pulp probes' pressures of
+  // the last SPH step (the pulp's state changes once per SPH step).
+  std::vector<double> pulp_probe_now;
   auto write_probes = [&](double t, double angle) {
     const Mat3 to_mill = dem::rotation_z(-angle);
     std::vector<double> row = {t};
+    if (pulp) {
+      if (pulp_probe_now.empty()) pulp_probe_now = pulp->probe_pressures_Pa(drive_.angle_at(t));
+      row.insert(row.end(), pulp_probe_now.begin(), pulp_probe_now.end());
+    }
     for (std::size_t k = 0; k < probes_.size(); ++k) {
       const Probe& p = probes_[k];
       // Deflection: the node's displacement from the reference turned rigidly to the angle.
@@ -635,13 +684,18 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     }
     probes_csv->write_row(row);
   };
-  // One probes.csv row of the pulp: pressure at each probe (mill-frame probes turned with the
-  // mill), and the largest particle pressure since the start for the summary.
+  // The pulp's pressure at each probe (mill-frame probes turned with the mill), into the averages
+  // and the largest particle pressure since the start for the summary; a probes.csv row of its
+  // own without the FE structure.
   auto write_pulp_probes = [&](double t, double angle) {
-    std::vector<double> row = {t};
     const std::vector<double> pressures = pulp->probe_pressures_Pa(angle);
-    for (double p : pressures) row.push_back(p);
-    probes_csv->write_row(row);
+    if (fe) {
+      pulp_probe_now = pressures;
+    } else {
+      std::vector<double> row = {t};
+      for (double p : pressures) row.push_back(p);
+      probes_csv->write_row(row);
+    }
     if (t > s.torque.settling_time_s) {
       if (rs.pulp_probe_sum_Pa.size() != pressures.size())
         rs.pulp_probe_sum_Pa.assign(pressures.size(), 0.0);
@@ -665,8 +719,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     std::vector<Vec3> nodes;
     std::vector<geometry::Triangle> tris;
     std::vector<double> part, node_force, node_pressure;
-    for (std::size_t w = 0; w < pulp->surfaces().size(); ++w) {
-      const auto& surf = pulp->surfaces()[w];
+    for (std::size_t w = 0; w < pulp->mill_surfaces().size(); ++w) {
+      const auto& surf = *pulp->mill_surfaces()[w];
       const auto& forces = pulp->system().node_forces_N()[w];
       const Index base = static_cast<Index>(nodes.size());
       std::vector<Vec3> area_normal(surf.nodes_m.size(), Vec3::Zero());
@@ -793,6 +847,14 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     saved.series = series.entries();
     saved.wall_time_s = rs.wall_time_s + elapsed_s();
     if (wet) saved.pulp_work_on_balls_J = pulp->ball_coupling()->work_on_balls_J();
+    if (pulp_on_structure) {
+      coupling::SphFemState st = pulp_on_structure->state();
+      saved.pulp_structure_wall_m = std::move(st.wall_m);
+      saved.pulp_structure_wall_velocity_m_s = std::move(st.wall_velocity_m_s);
+      saved.pulp_structure_body_m = std::move(st.body_m);
+      saved.pulp_structure_omega_rad_s = st.omega_rad_s;
+      saved.pulp_work_on_structure_J = st.work_on_structure_J;
+    }
     Checkpoint c;
     c.millsim_version = MILLSIM_VERSION;
     c.scenario_source = s.source;
@@ -816,8 +878,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
 
   if (!resuming) {
     if (fe) {
-      fe->initialise(0.0, 0.0);
-      rs.fe_kinetic0_J = fe->energy().kinetic_J;
+      // A structure the charge settled on before the pulp was filled in starts as it settled.
+      if (!structure_settled_) fe->initialise(0.0, 0.0);
+      rs.fe_kinetic0_J = structure_settled_ ? 0.0 : fe->energy().kinetic_J;
       rs.next_probe_s = 0.0;
     }
     if (stepper) {
@@ -829,6 +892,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (wet_stepper) {
       pulp->move_walls(0.0, 0.0);
       wet_stepper->initialise();
+      if (pulp_on_structure) pulp_on_structure->gather(pulp->system());
     } else if (pulp) {
       pulp->initialise(0.0, 0.0);
     }
@@ -874,12 +938,29 @@ nlohmann::json Simulation::run(const RunOptions& options) {
         rs.next_probe_s += s.structure.probe_interval_s > 0 ? s.structure.probe_interval_s : dt_fe;
       }
     };
-    if (stepper)
+    if (wet_stepper) {
+      SphDemStepper::Hooks hooks;
+      hooks.move_walls = [&] {
+        pulp->move_walls(angle, drive_.omega_at(t));
+        if (pulp_on_structure)
+          pulp_on_structure->move_wall(fe->contact_surface(), angle, drive_.omega_at(t),
+                                       wet_stepper->sph_dt_s());
+      };
+      if (stepper)
+        hooks.advance_balls = [&] {
+          // The pulp's kick on the structure at the start of each SPH step (half at the start).
+          if (pulp_on_structure && dem->steps() % pulp_dem_steps_ == 0)
+            stepper->kick_next_step(pulp_on_structure, dem->steps() == 0
+                                                           ? 0.5 * wet_stepper->sph_dt_s()
+                                                           : wet_stepper->sph_dt_s());
+          stepper->step(t - dt, on_substep);
+        };
+      if (pulp_on_structure)
+        hooks.after_sph = [&] { pulp_on_structure->gather(pulp->system()); };
+      wet_stepper->step(angle, drive_.omega_at(t), hooks);
+    } else if (stepper) {
       stepper->step(t - dt, on_substep);
-    else if (wet_stepper)
-      wet_stepper->step(angle, drive_.omega_at(t),
-                        [&] { pulp->move_walls(angle, drive_.omega_at(t)); });
-    else if (dem)
+    } else if (dem)
       dem->step(angle, drive_.omega_at(t));
     else if (pulp)
       pulp->step(dt, angle, drive_.omega_at(t));
@@ -887,10 +968,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (pulp) {
       torque += pulp->drive_torque_Nm();
       if (t > s.torque.settling_time_s) {
-        rs.pulp_torque_integral_Nms += pulp->drive_torque_Nm() * dt;
+        rs.pulp_torque_integral_Nms += pulp->mill_torque_Nm() * dt;
         rs.pulp_torque_window_s += dt;
       }
-      if (probes_csv && t >= rs.next_probe_s - 1e-12) {
+      if (fe) {
+        // Sampled at every SPH step; the structure's probe rows carry them.
+        if (wet_stepper->sph_stepped()) write_pulp_probes(t, angle);
+      } else if (probes_csv && t >= rs.next_probe_s - 1e-12) {
         write_pulp_probes(t, angle);
         rs.next_probe_s += s.pulp.probe_interval_s > 0 ? s.pulp.probe_interval_s : dt;
       }
@@ -1211,7 +1295,20 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       j["pulp_dem_steps"] = pulp_dem_steps_;
       j["pulp_work_on_balls_J"] = pulp->ball_coupling()->work_on_balls_J();
       const SphDemStepper::Timing& tm = wet_stepper->timing();
-      j["time_split_s"] = {{"dem", tm.dem_s}, {"sph", tm.sph_s}, {"sph_dem_coupling", tm.coupling_s}};
+      if (stepper) {
+        // The DEM-FEM stepper runs inside the wet stepper's DEM step.
+        const DemFemStepper::Timing& ft = stepper->timing();
+        j["time_split_s"] = {{"dem", tm.dem_s - ft.fem_s - ft.coupling_s},
+                             {"fem", ft.fem_s},
+                             {"dem_fem_coupling", ft.coupling_s},
+                             {"sph", tm.sph_s},
+                             {"sph_dem_fem_coupling", tm.coupling_s}};
+      } else {
+        j["time_split_s"] = {
+            {"dem", tm.dem_s}, {"sph", tm.sph_s}, {"sph_dem_coupling", tm.coupling_s}};
+      }
+      if (pulp_on_structure)
+        j["pulp_work_on_structure_J"] = pulp_on_structure->work_on_structure_J();
       if (inside > 0)
         std::fprintf(stderr,
                      "millsim: warning: %zu pulp particles ended more than dp/2 inside a ball "

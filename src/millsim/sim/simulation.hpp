@@ -111,6 +111,7 @@ class Simulation {
   int fe_substeps_ = 0;
   std::vector<Probe> probes_;
   std::unique_ptr<PulpModel> pulp_;  // the pulp in the rigid mill
+  bool structure_settled_ = false;   // the charge settled on the FE structure before the pulp
   int pulp_dem_steps_ = 0;           // the wet mill: DEM steps per SPH step
   std::optional<Checkpoint> resume_;
 };

@@ -19,21 +19,23 @@ void SphDemStepper::initialise() {
 
 void SphDemStepper::restore_loads() { coupling_.gather(sph_, dem_.balls()); }
 
-void SphDemStepper::step(double wall_angle_rad, double wall_omega_rad_s,
-                         const std::function<void()>& move_walls) {
+void SphDemStepper::step(double wall_angle_rad, double wall_omega_rad_s, const Hooks& hooks) {
   const long long phase = dem_.steps() % n_;
   const double dt_sph = sph_dt_s();
   auto t0 = WallClock::now();
   if (phase == 0) coupling_.kick(dem_.mutable_balls(), 0.5 * dt_sph, 0.0);
   timing_.coupling_s += seconds_since(t0);
   t0 = WallClock::now();
-  dem_.step(wall_angle_rad, wall_omega_rad_s);
+  if (hooks.advance_balls)
+    hooks.advance_balls();
+  else
+    dem_.step(wall_angle_rad, wall_omega_rad_s);
   timing_.dem_s += seconds_since(t0);
   sph_stepped_ = phase == n_ - 1;
   if (!sph_stepped_) return;
   t0 = WallClock::now();
   coupling_.move_surfaces(dem_.balls(), sph_);
-  if (move_walls) move_walls();
+  if (hooks.move_walls) hooks.move_walls();
   timing_.coupling_s += seconds_since(t0);
   t0 = WallClock::now();
   sph_.step(dt_sph);
@@ -41,6 +43,7 @@ void SphDemStepper::step(double wall_angle_rad, double wall_omega_rad_s,
   t0 = WallClock::now();
   coupling_.gather(sph_, dem_.balls());
   coupling_.kick(dem_.mutable_balls(), 0.5 * dt_sph, dt_sph);
+  if (hooks.after_sph) hooks.after_sph();
   timing_.coupling_s += seconds_since(t0);
 }
 

@@ -27,10 +27,16 @@ class SphDemStepper {
   // evaluation, recomputed from the restored state.
   void restore_loads();
 
+  // What the owner adds to a step: the SPH system's other walls placed at the SPH step's end
+  // time (move_walls, just before the SPH step), the DEM step itself when the balls are stepped
+  // with more than the DEM (advance_balls, e.g. the DEM-FEM stepper; default dem.step with the
+  // wall motion given), and what reads the fluid's new state (after_sph, e.g. its load on the
+  // FE structure).
+  struct Hooks {
+    std::function<void()> move_walls, advance_balls, after_sph;
+  };
   // One DEM step to the wall motion given; every n-th also the SPH step that ends with it.
-  // move_walls() runs just before the SPH step and places the SPH system's other walls at the
-  // step's end time.
-  void step(double wall_angle_rad, double wall_omega_rad_s, const std::function<void()>& move_walls);
+  void step(double wall_angle_rad, double wall_omega_rad_s, const Hooks& hooks);
 
   int dem_steps_per_sph_step() const { return n_; }
   double sph_dt_s() const { return n_ * dem_.dt_s(); }
