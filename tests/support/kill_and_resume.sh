@@ -11,7 +11,9 @@ kill_and_resume_matches() {
   shift 4
   "$bin" run "$@" --out "$killed" > /dev/null 2>&1 &
   local pid=$!
-  for _ in $(seq 3000); do [[ -f "$killed/checkpoint.bin" ]] && break; sleep 0.02; done
+  # Up to 5 minutes for the first checkpoint (the wet mill on the FE lining under the sanitizers
+  # needs more than one).
+  for _ in $(seq 15000); do [[ -f "$killed/checkpoint.bin" ]] && break; sleep 0.02; done
   kill -KILL $pid 2>/dev/null; wait $pid 2>/dev/null
   [[ -f "$killed/checkpoint.bin" ]] || fail "no checkpoint was written"
   if [[ -f "$killed/summary.json" ]]; then
