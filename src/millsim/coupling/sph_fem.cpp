@@ -28,11 +28,15 @@ SphFemCoupling::SphFemCoupling(const geometry::Surface& structure, double angle_
   held_N_.assign(wall_.nodes_m.size(), Vec3::Zero());
 }
 
-void SphFemCoupling::place_wall(const geometry::Surface& structure, double angle_rad) {
-  if (!wall_.nodes_m.empty() && structure.nodes_m.size() != wall_.nodes_m.size())
+void SphFemCoupling::check_fits(const geometry::Surface& structure) const {
+  if (structure.nodes_m.size() != wall_.nodes_m.size())
     throw Error(fmt::format("SPH-FEM coupling: the structure surface has {} nodes, the pulp's "
                             "copy {}",
                             structure.nodes_m.size(), wall_.nodes_m.size()));
+}
+
+void SphFemCoupling::place_wall(const geometry::Surface& structure, double angle_rad) {
+  if (!wall_.nodes_m.empty()) check_fits(structure);
   wall_.nodes_m = structure.nodes_m;
   wall_.velocities_m_s = structure.velocities_m_s;
   wall_.clear_forces();
@@ -44,10 +48,7 @@ void SphFemCoupling::place_wall(const geometry::Surface& structure, double angle
 
 void SphFemCoupling::move_wall(const geometry::Surface& structure, double angle_rad,
                                double omega_rad_s, double dt_s) {
-  if (structure.nodes_m.size() != wall_.nodes_m.size())
-    throw Error(fmt::format("SPH-FEM coupling: the structure surface has {} nodes, the pulp's "
-                            "copy {}",
-                            structure.nodes_m.size(), wall_.nodes_m.size()));
+  check_fits(structure);
   const Mat3 rot = rotation_about_z(angle_rad);
   const Mat3 back = rot.transpose();
   for (std::size_t i = 0; i < wall_.nodes_m.size(); ++i) {

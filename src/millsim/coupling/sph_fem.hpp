@@ -97,6 +97,7 @@ class SphFemCoupling {
   double torque_z_Nm() const;
 
  private:
+  void check_fits(const geometry::Surface& structure) const;  // throws unless the same nodes
   void rigid_accelerations(double omega_rad_s, double omega_dot_rad_s2);
 
   geometry::Surface wall_;

@@ -96,14 +96,18 @@ Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
   if (s.pulp.enabled) build_pulp();
 }
 
-void Simulation::build_pulp() {
-  const Scenario& s = scenario_;
+std::unique_ptr<PulpModel> Simulation::new_pulp() const {
   // Over the FE structure the pulp is built on its reference configuration, so that a resumed
   // run builds the same boundary particles as the run it continues.
   std::optional<geometry::Surface> lining;
   if (fe_) lining = fe_->reference_contact_surface();
-  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, dem_ ? &dem_->balls() : nullptr,
-                                      lining ? &*lining : nullptr);
+  return std::make_unique<PulpModel>(scenario_, drive_.omega_rad_s,
+                                     dem_ ? &dem_->balls() : nullptr, lining ? &*lining : nullptr);
+}
+
+void Simulation::build_pulp() {
+  const Scenario& s = scenario_;
+  pulp_ = new_pulp();
   const sph::SphSystem& sys = pulp_->system();
   info_.pulp_particles = sys.fluid().size();
   info_.pulp_wall_particles = sys.walls().size();
@@ -185,10 +189,7 @@ void Simulation::settle_charge_for_pulp(const RunOptions& options) {
       structure_settled_ = true;
     }
   }
-  std::optional<geometry::Surface> lining;
-  if (fe_) lining = fe_->reference_contact_surface();
-  pulp_ = std::make_unique<PulpModel>(s, drive_.omega_rad_s, &dem.balls(),
-                                      lining ? &*lining : nullptr);
+  pulp_ = new_pulp();
   // The pulp's copy of the lining where the charge left it.
   if (fe_) pulp_->structure_coupling()->place_wall(fe_->contact_surface(), 0.0);
   if (pulp_->system().fluid().size() != info_.pulp_particles ||

@@ -100,6 +100,7 @@ class Simulation {
   void build_structure();
   void build_coupling();
   void build_pulp();
+  std::unique_ptr<PulpModel> new_pulp() const;  // over the balls and the FE lining, if any
   // The wet mill, before the run: the balls settle alone in the mill at rest for
   // pulp.charge_settle_time_s, and the pulp is filled around the settled bed.
   void settle_charge_for_pulp(const RunOptions& options);
