@@ -58,8 +58,10 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
   const PulpSpec& p = s.pulp;
   sph::SphSettings st = p.settings;
   const double g = st.gravity_m_s2.norm();
-  v_expected_m_s_ = std::max(std::abs(omega_rad_s) * radius_m_, std::sqrt(2.0 * g * 2.0 * radius_m_));
-  st.eos.c0_m_s = p.speed_of_sound_m_s ? *p.speed_of_sound_m_s : kSoundSpeedFactor * v_expected_m_s_;
+  v_expected_m_s_ =
+      std::max(std::abs(omega_rad_s) * radius_m_, std::sqrt(2.0 * g * 2.0 * radius_m_));
+  st.eos.c0_m_s =
+      p.speed_of_sound_m_s ? *p.speed_of_sound_m_s : kSoundSpeedFactor * v_expected_m_s_;
   const double dp = st.dp_m;
   if (dp > 0.1 * radius_m_)
     throw InputError("pulp.dp_m", fmt::format("{}", dp),
@@ -88,8 +90,8 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
     coupling::SphDemSettings cs;
     cs.dp_m = dp;
     cs.wall_depth_m = st.support_m();
-    balls_ = std::make_unique<coupling::SphDemCoupling>(*balls, cs,
-                                                        static_cast<Index>(ptrs.size()));
+    balls_ =
+        std::make_unique<coupling::SphDemCoupling>(*balls, cs, static_cast<Index>(ptrs.size()));
     lattice.fluid_points_m = balls_->outside_balls(lattice.fluid_points_m, *balls);
     lattice.walls.append(balls_->wall_particles());
     for (const auto& surf : balls_->surfaces()) ptrs.push_back(&surf);
@@ -106,8 +108,8 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
       volume_value = p.void_excess;
     }
   } else if (p.volume_m3 <= 0.0) {
-    volume = p.fill_fraction * static_cast<double>(lattice.fluid_points_m.size()) *
-             lattice.cell_volume;
+    volume =
+        p.fill_fraction * static_cast<double>(lattice.fluid_points_m.size()) * lattice.cell_volume;
   }
   free_volume_m3_ = static_cast<double>(lattice.fluid_points_m.size()) * lattice.cell_volume;
   if (volume > free_volume_m3_)
@@ -117,8 +119,8 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
                                  1e3 * free_volume_m3_, dp, 1e3 * volume));
   std::vector<Vec3> points;
   try {
-    points = sph::fill_to_volume(lattice.fluid_points_m, lattice.cell_volume, volume,
-                                 st.gravity_m_s2);
+    points =
+        sph::fill_to_volume(lattice.fluid_points_m, lattice.cell_volume, volume, st.gravity_m_s2);
   } catch (const Error& e) {
     throw InputError("pulp.dp_m", fmt::format("{}", dp),
                      std::string("a spacing that resolves the pulp volume (") + e.what() + ")");
@@ -164,6 +166,10 @@ void PulpModel::hold_pulp_inside_boundary(double boundary_limit) {
     }
     sph_->set_penetration_limits(static_cast<Index>(k), std::move(limits));
   }
+  // The shell continued under the lifters: a particle behind the shell under a lifter is deeper
+  // behind the lifter than behind the shell and takes the lifter's limit, which a lifter thinner
+  // than twice pulp.penetration_limit (12 mm at dp = 7.5 mm: 1.6 dp) never reaches inside it.
+  sph_->set_outer_radius(radius_m_, boundary_limit, static_cast<Index>(mill_surfaces_.size()));
 }
 
 void PulpModel::move_walls(double angle_rad, double omega_rad_s) {
@@ -212,7 +218,8 @@ std::size_t PulpModel::inside_balls(const dem::Balls& balls) const {
 std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
   const Mat3 rot = dem::rotation_z(angle_rad);
   std::vector<Vec3> points;
-  for (const auto& pr : probes_) points.push_back(pr.mill_frame ? Vec3(rot * pr.point_m) : pr.point_m);
+  for (const auto& pr : probes_)
+    points.push_back(pr.mill_frame ? Vec3(rot * pr.point_m) : pr.point_m);
   return sph_->sample_pressure_Pa(points);
 }
 

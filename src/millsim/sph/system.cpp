@@ -112,6 +112,14 @@ void SphSystem::set_sphere(Index surface, const Sphere& sphere) {
   spheres_[static_cast<std::size_t>(surface)] = sphere;
 }
 
+void SphSystem::set_outer_radius(double radius_m, double fraction_of_dp, Index surfaces) {
+  if (surfaces < 0 || static_cast<std::size_t>(surfaces) > surfaces_.size())
+    throw Error("SPH: an outer radius for surfaces that do not exist");
+  outer_radius_m_ = radius_m;
+  outer_limit_ = fraction_of_dp;
+  outer_surfaces_ = surfaces;
+}
+
 void SphSystem::set_penetration_limit(Index surface, double fraction_of_dp) {
   if (surface < 0 || static_cast<std::size_t>(surface) >= surfaces_.size())
     throw Error("SPH: a penetration limit for a surface that does not exist");
@@ -237,8 +245,8 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
     }
     if (nc == 0) return;
     // The deepest signed distance over the surfaces met.
-    spatial::SignedDistance deepest;
-    Index deepest_surface = -1;
+    spatial::SignedDistance deepest, nearest_outer;
+    Index deepest_surface = -1, outer_surface = -1;
     Vec3 deepest_image = x;
     for (int c = 0; c < nc; ++c) {
       bool done = false;  // this surface was measured already
@@ -270,6 +278,11 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
         deepest_surface = cand[c].surface;
         deepest_image = cand[c].image;
       }
+      if (cand[c].surface < outer_surfaces_ && sph.radius_m == 0.0 &&
+          (outer_surface < 0 || sd.distance < nearest_outer.distance)) {
+        nearest_outer = sd;
+        outer_surface = cand[c].surface;
+      }
     }
     const auto& per_triangle =
         triangle_penetration_limit_[static_cast<std::size_t>(deepest_surface)];
@@ -277,40 +290,62 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
         (per_triangle.empty() ? penetration_limit_[static_cast<std::size_t>(deepest_surface)]
                               : per_triangle[static_cast<std::size_t>(deepest.triangle)]) *
         dp;
-    if (depth_limit < 0.0 || !(deepest.value() < -depth_limit)) return;
-    const auto& surf = *surfaces_[deepest_surface];
-    const auto& tri = surf.triangles[deepest.triangle];
-    const Vec3 &n0 = surf.nodes_m[tri[0]], &n1 = surf.nodes_m[tri[1]], &n2 = surf.nodes_m[tri[2]];
+    // The correction: the surface and triangle that take it, the contact point, the normal.
+    Index surface = deepest_surface;
+    Index triangle = deepest.triangle;
+    Vec3 point = deepest.point;
     Vec3 n = deepest.normal;
-    if (planar) {
-      n[2] = 0.0;
-      n.normalize();
+    bool outer = false;
+    if (depth_limit >= 0.0 && deepest.value() < -depth_limit) {
+      if (planar) {
+        n[2] = 0.0;
+        n.normalize();
+      }
+      // Back to the limit depth along the normal.
+      x += (-depth_limit - deepest.value()) * n;
+      if (planar) x[2] = deepest_image[2];
+      bins_.wrap(x);
+    } else {
+      // In front of every triangle's limit: the outer radial bound.
+      const double rxy = std::hypot(x[0], x[1]);
+      const double bound = outer_radius_m_ + outer_limit_ * dp;
+      if (outer_surface < 0 || outer_limit_ < 0.0 || !(rxy > bound)) return;
+      n = Vec3(-x[0] / rxy, -x[1] / rxy, 0.0);
+      point = Vec3(-outer_radius_m_ * n[0], -outer_radius_m_ * n[1], x[2]);
+      x[0] = -bound * n[0];
+      x[1] = -bound * n[1];
+      surface = outer_surface;
+      triangle = nearest_outer.triangle;
+      outer = true;
     }
-    // Back to the limit depth along the normal.
-    x += (-depth_limit - deepest.value()) * n;
-    if (planar) x[2] = deepest_image[2];
-    bins_.wrap(x);
-    // The wall's velocity at the contact point, from the barycentric coordinates of the point.
-    const Vec3 e1 = n1 - n0, e2 = n2 - n0, rq = deepest.point - n0;
+    const auto& surf = *surfaces_[surface];
+    const auto& tri = surf.triangles[triangle];
+    const Vec3 &n0 = surf.nodes_m[tri[0]], &n1 = surf.nodes_m[tri[1]], &n2 = surf.nodes_m[tri[2]];
+    // The wall's velocity at the contact point, from the barycentric coordinates of the point
+    // (of its closest point on the triangle, for the outer bound).
+    const Vec3 on_triangle =
+        outer ? spatial::closest_point_on_triangle(point, n0, n1, n2).point : point;
+    const Vec3 e1 = n1 - n0, e2 = n2 - n0, rq = on_triangle - n0;
     const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
     const double r1 = rq.dot(e1), r2 = rq.dot(e2), det = d11 * d22 - d12 * d12;
     const double l1 = (d22 * r1 - d12 * r2) / det, l2 = (d11 * r2 - d12 * r1) / det;
     const Vec3 lambda(1.0 - l1 - l2, l1, l2);
-    const Sphere& sph = spheres_[static_cast<std::size_t>(deepest_surface)];
-    const Vec3 v_wall =
-        sph.radius_m > 0.0
-            ? Vec3(sph.velocity_m_s + sph.omega_rad_s.cross(deepest.point - sph.centre_m))
-            : Vec3(lambda[0] * surf.velocities_m_s[tri[0]] +
-                   lambda[1] * surf.velocities_m_s[tri[1]] +
-                   lambda[2] * surf.velocities_m_s[tri[2]]);
+    const Sphere& sph = spheres_[static_cast<std::size_t>(surface)];
+    Vec3 v_wall = sph.radius_m > 0.0
+                      ? Vec3(sph.velocity_m_s + sph.omega_rad_s.cross(point - sph.centre_m))
+                      : Vec3(lambda[0] * surf.velocities_m_s[tri[0]] +
+                             lambda[1] * surf.velocities_m_s[tri[1]] +
+                             lambda[2] * surf.velocities_m_s[tri[2]]);
+    // The bound is a cylinder that moves along itself only (a rotating shell): the triangle's
+    // velocity, a spacing or so away, less its radial part (ω × r turned by that angle).
+    if (outer) v_wall -= v_wall.dot(n) * n;
     const double vn = (f.velocity_m_s[a] - v_wall).dot(n);
     Vec3 dv = Vec3::Zero();
     if (vn < 0.0) dv = -vn * n;
     f.velocity_m_s[a] += dv;
     guarded_[a] = 1;
     guard_scratch_[a] =
-        WallGuardLoad{deepest_surface, deepest.triangle, lambda,
-                      deepest.point,   v_wall,           Vec3(-f.mass_kg[a] * dv / dt_s)};
+        WallGuardLoad{surface, triangle, lambda, point, v_wall, Vec3(-f.mass_kg[a] * dv / dt_s)};
   });
   guard_.clear();
   for (std::size_t a = 0; a < nf; ++a)

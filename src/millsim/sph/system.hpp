@@ -94,6 +94,13 @@ class SphSystem {
   void set_penetration_limits(Index surface, std::vector<double> fraction_of_dp);
   // Declares a surface a sphere, or updates it (before each step, with its nodes).
   void set_sphere(Index surface, const Sphere& sphere);
+  // An outer radial bound about the z axis: a fluid particle more than radius_m +
+  // fraction_of_dp × dp from the axis, with boundary particles of surfaces [0, surfaces) within
+  // reach, is put back to that radius like a particle behind a triangle (the nearest of those
+  // surfaces' triangles takes the impulse). It continues the mill's shell under the solid a
+  // surface encloses (a lifter thinner than twice its limit never holds a particle that passes
+  // through it, docs/theory.md §13). fraction_of_dp < 0: none (the default).
+  void set_outer_radius(double radius_m, double fraction_of_dp, Index surfaces);
   // Fluid particles put back in front of a wall by the no-penetration condition, since the start.
   long long wall_corrections() const { return wall_corrections_; }
   // Particle-steps at which a particle caught between two walls was held at the density limit.
@@ -175,8 +182,10 @@ class SphSystem {
   std::vector<double> wall_mass_, wall_pressure_over_rho2_, wall_inverse_density_;
   std::vector<double> penetration_limit_;  // per surface, fraction of dp
   std::vector<std::vector<double>>
-      triangle_penetration_limit_;     // per surface: empty or per triangle
-  std::vector<Sphere> spheres_;        // per surface (radius 0: not a sphere)
+      triangle_penetration_limit_;                    // per surface: empty or per triangle
+  std::vector<Sphere> spheres_;                       // per surface (radius 0: not a sphere)
+  double outer_radius_m_ = 0.0, outer_limit_ = -1.0;  // set_outer_radius
+  Index outer_surfaces_ = 0;
   std::vector<WallGuardLoad> guard_;   // corrections of the last step
   std::vector<std::uint8_t> guarded_;  // per fluid particle, this step (scratch)
   std::vector<WallGuardLoad> guard_scratch_;

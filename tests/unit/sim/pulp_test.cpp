@@ -63,3 +63,42 @@ TEST(PulpModel, ShellAndEndWallsHoldParticlesWithinTheBoundaryLimitLiftersKeepTh
   EXPECT_EQ(pulp.system().wall_corrections(), 2);
   EXPECT_EQ(pulp.leaked(), 0u);
 }
+
+// Under a lifter a particle behind the shell is deeper behind the lifter (inside its sides'
+// lower edges) than behind the shell, and the deepest surface sets the limit. A particle 0.75 dp
+// beyond the shell's radius under the middle of a 12 mm lifter at dp = 10 mm is 0.96 dp from the
+// lifter's lower edges, within the lifters' limit of 1 dp, so no triangle corrects it (a
+// wet-quick run ended with such a particle 0.84 dp behind the shell, pulp_leaked = 1). The
+// mill's outer radial bound puts it back to the boundary limit, 0.45 dp beyond the radius, at
+// its angle, and the nearest mill triangle, the shell's, takes its outward momentum radially.
+TEST(PulpModel, OuterBoundHoldsParticlesUnderALifter) {
+  const millsim::sim::Scenario s = water_mill();
+  millsim::sim::PulpModel pulp(s, 0.0);
+  const double R = s.mill_radius_m(), L = s.drum.length_m, dp = s.pulp.settings.dp_m;
+  auto& fluid = pulp.mutable_system().mutable_fluid();
+  ASSERT_GE(fluid.size(), 1u);
+  const Vec3 under_lifter(R + 0.75 * dp, 0.0, 0.5 * L);  // the lifter on the x axis
+  fluid.position_m[0] = under_lifter;
+  fluid.velocity_m_s[0] = Vec3(0.2, 0.0, 0.0);
+  const std::int64_t id = fluid.id[0];
+  pulp.initialise(0.0, 0.0);
+  const double dt = 1e-6;
+  pulp.step(dt, 0.0, 0.0);
+  const auto& after = pulp.system().fluid();
+  std::size_t k = after.size();
+  for (std::size_t i = 0; i < after.size(); ++i)
+    if (after.id[i] == id) k = i;
+  ASSERT_LT(k, after.size());
+  const Vec3& x = after.position_m[k];
+  EXPECT_NEAR((std::hypot(x[0], x[1]) - R) / dp, 0.45, 1e-6);
+  EXPECT_NEAR(x[1] / dp, 0.0, 1e-6);
+  EXPECT_NEAR(x[2] / dp, 0.5 * L / dp, 1e-6);
+  EXPECT_NEAR(after.velocity_m_s[k][0], 0.0, 1e-3);
+  ASSERT_EQ(pulp.system().last_wall_corrections().size(), 1u);
+  const auto& g = pulp.system().last_wall_corrections()[0];
+  ASSERT_GE(g.surface, 0);
+  EXPECT_EQ(pulp.mill_surfaces()[static_cast<std::size_t>(g.surface)]->name, "shell");
+  EXPECT_GT(g.force_N[0], 0.0);
+  EXPECT_NEAR(g.force_N[1], 0.0, 1e-9 * g.force_N[0]);
+  EXPECT_EQ(pulp.leaked(), 0u);
+}

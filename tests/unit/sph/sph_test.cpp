@@ -241,6 +241,71 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
   EXPECT_LT((sys.total_momentum() - expected).norm(), 1e-12 * (dt * g.force_N).norm());
 }
 
+// The outer radial bound (SphSystem::set_outer_radius, docs/theory.md §13): a particle in front
+// of every wall but beyond the bound is put back onto it radially, its outward velocity relative
+// to the wall removed, and the wall takes the momentum exactly as for a triangle's correction.
+// 2-D box of 0.2 m about the z axis, dp = 10 mm, the bound at 0.13 m + 0.45 dp = 0.1345 m (the
+// box's corner particles lie at 0.1344 m); the corner particle moved to (0.097, 0.097), 0.3 dp
+// in front of both walls (within their limit of 0.5 dp) and 0.1372 m from the axis. Without the
+// bound it is left alone.
+TEST(SphSystem, ParticleBeyondTheOuterRadiusIsPutBackRadially) {
+  const geometry::Surface box =
+      test::box_surface(Vec3(-0.1, -0.1, -0.05), Vec3(0.1, 0.1, 0.05), "box");
+  LatticeSpec ls;
+  ls.dp_m = 0.01;
+  ls.dimension = 2;
+  ls.wall_depth_m = 0.03;
+  ls.seed_m = Vec3(0.0, 0.0, 0.0);
+  const Lattice l = build_lattice({&box}, ls);
+  SphSettings st;
+  st.dimension = 2;
+  st.dp_m = 0.01;
+  st.eos.c0_m_s = 10.0;
+  st.gravity_m_s2 = Vec3::Zero();
+  st.domain_lower_m = Vec3(-0.15, -0.15, -0.05);
+  st.domain_upper_m = Vec3(0.15, 0.15, 0.05);
+  st.penetration_limit = 0.5;
+  for (const bool bounded : {true, false}) {
+    Fluid f = fluid_uniform(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
+    std::size_t k = 0;
+    for (std::size_t a = 0; a < f.size(); ++a)
+      if ((f.position_m[a] - Vec3(0.095, 0.095, 0.0)).norm() < 1e-9) k = a;
+    ASSERT_NEAR(f.position_m[k][0], 0.095, 1e-9);
+    f.position_m[k] = Vec3(0.097, 0.097, 0.0);
+    f.velocity_m_s[k] = Vec3(0.3, 0.1, 0.0);
+    SphSystem sys(std::move(f), l.walls, {&box}, st);
+    if (bounded) sys.set_outer_radius(0.13, 0.45, 1);
+    sys.initialise();
+    const Vec3 p0 = sys.total_momentum(), l0 = sys.surface_loads()[0].force_N;
+    const double dt = 1e-5;
+    sys.step(dt);
+    std::size_t moved = 0;
+    for (std::size_t a = 0; a < sys.fluid().size(); ++a)
+      if (sys.fluid().id[a] == static_cast<std::int64_t>(k)) moved = a;
+    const Vec3& x = sys.fluid().position_m[moved];
+    if (!bounded) {
+      EXPECT_EQ(sys.wall_corrections(), 0);
+      EXPECT_NEAR((x - Vec3(0.097 + 0.3 * dt, 0.097 + 0.1 * dt, 0.0)).norm(), 0.0, 1e-6);
+      continue;
+    }
+    ASSERT_EQ(sys.wall_corrections(), 1);
+    const WallGuardLoad& g = sys.last_wall_corrections()[0];
+    EXPECT_NEAR(std::hypot(x[0], x[1]), 0.1345, 1e-12);
+    // Radially: the angle of the drifted position is kept.
+    const double angle = std::atan2(0.097 + 0.1 * dt, 0.097 + 0.3 * dt);
+    EXPECT_NEAR(std::atan2(x[1], x[0]), angle, 1e-6);
+    const Vec3 radial(std::cos(angle), std::sin(angle), 0.0);
+    EXPECT_NEAR(sys.fluid().velocity_m_s[moved].dot(radial), 0.0, 1e-3);
+    // The contact point on the bound's radius, the impulse outward along the radius.
+    EXPECT_NEAR(std::hypot(g.point_m[0], g.point_m[1]), 0.13, 1e-12);
+    EXPECT_GT(g.force_N.dot(radial), 0.0);
+    EXPECT_NEAR((g.force_N - g.force_N.dot(radial) * radial).norm(), 0.0, 1e-9 * g.force_N.norm());
+    const Vec3 l1_sph = sys.surface_loads()[0].force_N - g.force_N;
+    const Vec3 expected = p0 - 0.5 * dt * (l0 + l1_sph) - dt * g.force_N;
+    EXPECT_LT((sys.total_momentum() - expected).norm(), 1e-12 * (dt * g.force_N).norm());
+  }
+}
+
 // A particle caught between two walls (two surfaces within its kernel) beyond the density limit
 // is held at the limit and counted; one next to a single wall compressed beyond it stops the run,
 // and one in tension next to a wall is held at the lower limit.
