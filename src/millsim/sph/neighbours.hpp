@@ -45,8 +45,11 @@ class CellBins {
   // As for_each_near, with the point's position as binned, f(j, x_j): read in cell order, so a
   // scan of a set that is not itself sorted by cell (the boundary particles) reads memory in
   // sequence.
+  // Cells numbered below first_cell are skipped: a half list over points binned in cell order
+  // (first_in_cell_order) wants only partners of higher index, and every point of a lower cell
+  // has a lower index.
   template <class F>
-  void for_each_near_point(const Vec3& p, const F& f) const {
+  void for_each_near_point(const Vec3& p, const F& f, int first_cell = 0) const {
     std::array<int, 3> c = cell_of(p);
     const int zr = dims_[2] > 1 ? 1 : 0;
     for (int dz = -zr; dz <= zr; ++dz) {
@@ -59,11 +62,16 @@ class CellBins {
           int x = c[0] + dx;
           if (!wrap_index(x, 0)) continue;
           const int cell = (z * dims_[1] + y) * dims_[0] + x;
+          if (cell < first_cell) continue;
           for (Index k = start_[cell]; k < start_[cell + 1]; ++k)
             f(sorted_[k], sorted_position_[k]);
         }
       }
     }
+  }
+  int cell_index(const Vec3& p) const {
+    const std::array<int, 3> c = cell_of(p);
+    return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
   }
   std::array<int, 3> cell_of(const Vec3& p) const {
     std::array<int, 3> c{};

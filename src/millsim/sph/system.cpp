@@ -406,10 +406,15 @@ void SphSystem::rebuild_neighbours() {
       for (std::size_t i = blk * kFluidBlock; i < end; ++i) {
         const Vec3& p = from[i];
         const std::size_t before = buffer.size();
-        bins.for_each_near_point(p, [&](Index j, const Vec3& xj) {
-          if (half && j <= static_cast<Index>(i)) return;
-          if (bins_.separation(p, xj).squaredNorm() < r2max) buffer.push_back(j);
-        });
+        // The half list is built over the fluid as sorted by cell: the cells below p's hold
+        // only lower indices, and are not scanned (the list is the same).
+        bins.for_each_near_point(
+            p,
+            [&](Index j, const Vec3& xj) {
+              if (half && j <= static_cast<Index>(i)) return;
+              if (bins_.separation(p, xj).squaredNorm() < r2max) buffer.push_back(j);
+            },
+            half ? bins.cell_index(p) : 0);
         start[i + 1] = static_cast<Index>(buffer.size() - before);
       }
     });
