@@ -356,8 +356,9 @@ Schema build() {
              "mill's shell and end walls take pulp.boundary_penetration_limit instead."));
   s.add(real("pulp.boundary_penetration_limit", "0.45", "dp", 0.0, 3.0,
              "The same limit on the mill's outer boundary, its shell (triangles at the mill "
-             "radius) and end walls: a particle more than dp/2 behind them counts in "
-             "pulp_leaked, so the default holds every particle within that depth "
+             "radius) and end walls, and radially under the lifters (a particle more than "
+             "this beyond the mill radius is put back to it): a particle more than dp/2 behind "
+             "them counts in pulp_leaked, so the default holds every particle within that depth "
              "(docs/theory.md sec. 13)."));
   {
     KeySpec k = real("pulp.probe_points_m", "[]", "m", -1e3, 1e3,
