@@ -834,6 +834,15 @@ Known limits, from the project's own documents:
   the buoyancy of a fixed ball is 2–3 % low). Its wet torques and the wet studies built on it are
   trends, not validated values; `cases/sala/wet.toml` runs at 6 spacings but takes about a day on
   2 cores (docs/performance.md §7).
+- **Thin lifters in the coarse pulp.** A lifter narrower than twice `pulp.penetration_limit` × dp
+  (the 12 mm bars at dp = 7.5 mm are 1.6 dp) holds the pulp only by its boundary particles'
+  pressure inside it: in wet-quick 15–25 of 9 953 pulp particles lie inside the lifters at a
+  time, a few more than dp/2 deep. The mill's outer radial bound keeps them from leaving the
+  mill under a lifter (`pulp_leaked` = 0, docs/theory.md §13).
+- **Charge shape at low filling.** With the 12 mm bars at J = 0.20 the outer layer stays occupied
+  over the top of the mill (balls carried by the lifters) and the shoulder detector reports an
+  angle past +180° (−174° in the dry-filling study's first case, whose table here leaves the
+  angles out); the torque and power are unaffected.
 - **Power models are calibrations.** Morrell's k = 1.26 lumps what his continuum picture leaves
   out; its uncalibrated charge-motion power P_t and the net power k·P_t differ by 26 %, more than
   the ±15 % band of the speed acceptance (docs/theory.md §16.5).
