@@ -192,28 +192,41 @@ TEST(SphSystem, ResultsIndependentOfThreadsAndRestoreContinuesBitForBit) {
   EXPECT_EQ(resumed.state().fluid.velocity_m_s, one.fluid.velocity_m_s);
 }
 
+// A 2-D tank for the no-penetration tests: the box [lower, upper] (z from −0.05 to 0.05 m), its
+// lattice at dp = 10 mm with three layers of boundary particles, and a still liquid without
+// gravity (c₀ = 10 m/s) whose particles the walls put back beyond 0.5 dp.
+struct GuardedTank2d {
+  geometry::Surface box;
+  Lattice lattice;
+  SphSettings settings;
+  GuardedTank2d(double x0, double y0, double x1, double y1)
+      : box(test::box_surface(Vec3(x0, y0, -0.05), Vec3(x1, y1, 0.05), "box")) {
+    LatticeSpec ls;
+    ls.dp_m = 0.01;
+    ls.dimension = 2;
+    ls.wall_depth_m = 0.03;
+    ls.seed_m = Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0);
+    lattice = build_lattice({&box}, ls);
+    settings.dimension = 2;
+    settings.dp_m = 0.01;
+    settings.eos.c0_m_s = 10.0;
+    settings.gravity_m_s2 = Vec3::Zero();
+    settings.domain_lower_m = Vec3(x0 - 0.05, y0 - 0.05, -0.05);
+    settings.domain_upper_m = Vec3(x1 + 0.05, y1 + 0.05, 0.05);
+    settings.penetration_limit = 0.5;
+  }
+};
+
 // No penetration (docs/theory.md §13): a particle found 0.8 dp behind the floor of a tank, moving
 // into it, is put back to the limit depth (0.5 dp here) with its velocity into the wall removed,
 // and the momentum it lost goes to the wall: over the kick-drift-kick step the fluid's momentum
 // changes by −½Δt (L_n + L_n+1) for the boundary particles' loads L plus the correction's impulse,
 // exactly.
 TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
-  const geometry::Surface box =
-      test::box_surface(Vec3(0.0, 0.0, -0.05), Vec3(0.1, 0.05, 0.05), "box");
-  LatticeSpec ls;
-  ls.dp_m = 0.01;
-  ls.dimension = 2;
-  ls.wall_depth_m = 0.03;
-  ls.seed_m = Vec3(0.05, 0.025, 0.0);
-  const Lattice l = build_lattice({&box}, ls);
-  SphSettings st;
-  st.dimension = 2;
-  st.dp_m = 0.01;
-  st.eos.c0_m_s = 10.0;
-  st.gravity_m_s2 = Vec3::Zero();
-  st.domain_lower_m = Vec3(-0.05, -0.05, -0.05);
-  st.domain_upper_m = Vec3(0.15, 0.1, 0.05);
-  st.penetration_limit = 0.5;
+  const GuardedTank2d tank(0.0, 0.0, 0.1, 0.05);
+  const geometry::Surface& box = tank.box;
+  const Lattice& l = tank.lattice;
+  const SphSettings& st = tank.settings;
   Fluid f = fluid_uniform(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
   std::size_t k = 0;  // a particle of the bottom row, away from the side walls
   for (std::size_t a = 0; a < f.size(); ++a)
@@ -249,22 +262,10 @@ TEST(SphSystem, ParticleBehindWallIsPutBackAndWallTakesItsMomentum) {
 // in front of both walls (within their limit of 0.5 dp) and 0.1372 m from the axis. Without the
 // bound it is left alone.
 TEST(SphSystem, ParticleBeyondTheOuterRadiusIsPutBackRadially) {
-  const geometry::Surface box =
-      test::box_surface(Vec3(-0.1, -0.1, -0.05), Vec3(0.1, 0.1, 0.05), "box");
-  LatticeSpec ls;
-  ls.dp_m = 0.01;
-  ls.dimension = 2;
-  ls.wall_depth_m = 0.03;
-  ls.seed_m = Vec3(0.0, 0.0, 0.0);
-  const Lattice l = build_lattice({&box}, ls);
-  SphSettings st;
-  st.dimension = 2;
-  st.dp_m = 0.01;
-  st.eos.c0_m_s = 10.0;
-  st.gravity_m_s2 = Vec3::Zero();
-  st.domain_lower_m = Vec3(-0.15, -0.15, -0.05);
-  st.domain_upper_m = Vec3(0.15, 0.15, 0.05);
-  st.penetration_limit = 0.5;
+  const GuardedTank2d tank(-0.1, -0.1, 0.1, 0.1);
+  const geometry::Surface& box = tank.box;
+  const Lattice& l = tank.lattice;
+  const SphSettings& st = tank.settings;
   for (const bool bounded : {true, false}) {
     Fluid f = fluid_uniform(l.fluid_points_m, l.cell_volume, st.eos.rho0_kg_m3);
     std::size_t k = 0;
