@@ -840,9 +840,10 @@ Known limits, from the project's own documents:
   time, a few more than dp/2 deep. The mill's outer radial bound keeps them from leaving the
   mill under a lifter (`pulp_leaked` = 0, docs/theory.md §13).
 - **Charge shape at low filling.** With the 12 mm bars at J = 0.20 the outer layer stays occupied
-  over the top of the mill (balls carried by the lifters) and the shoulder detector reports an
-  angle past +180° (−174° in the dry-filling study's first case, whose table here leaves the
-  angles out); the torque and power are unaffected.
+  over the top of the mill (balls carried by the lifters): the charge has no shoulder the
+  detector can place, and it now reports none (`shoulder_angle_deg` null, `charge_shape_valid`
+  false). The cached dry-filling run at J = 0.20 predates that and carries an angle past +180°
+  (−174°; its table here leaves the angles out); the torque and power are unaffected.
 - **Power models are calibrations.** Morrell's k = 1.26 lumps what his continuum picture leaves
   out; its uncalibrated charge-motion power P_t and the net power k·P_t differ by 26 %, more than
   the ±15 % band of the speed acceptance (docs/theory.md §16.5).

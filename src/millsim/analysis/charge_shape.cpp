@@ -19,15 +19,8 @@ constexpr double kBottomHalfWidthDeg = 90.0;
 // The threshold and the sector it selects settle in two or three passes; this is a safety stop.
 constexpr int kMaxSectorPasses = 50;
 
-// An angle in degrees mapped to (-180°, 180°].
-double wrap_half_turn_deg(double angle_deg) {
-  double wrapped = std::fmod(angle_deg + kHalfTurnDeg, 2.0 * kHalfTurnDeg);
-  if (wrapped <= 0.0) wrapped += 2.0 * kHalfTurnDeg;
-  return wrapped - kHalfTurnDeg;
-}
-
 struct Sector {
-  long lo = 0;  // first and last bin, unwrapped (lo may be negative, hi may exceed the count)
+  long lo = 0;  // first and last bin
   long hi = -1;
   bool operator==(const Sector&) const = default;
 };
@@ -98,7 +91,7 @@ ChargeShapeResult ChargeShape::result() const {
   ChargeShapeResult out;
   out.snapshots = snapshots_;
   const long n = static_cast<long>(occupancy_.size());
-  const auto occ = [&](long j) { return occupancy_[static_cast<std::size_t>(((j % n) + n) % n)]; };
+  const auto occ = [&](long j) { return occupancy_[static_cast<std::size_t>(j)]; };
   const auto centre_deg = [&](long j) {
     return -kHalfTurnDeg + (static_cast<double>(j) + 0.5) * settings_.bin_width_deg;
   };
@@ -109,11 +102,13 @@ ChargeShapeResult ChargeShape::result() const {
   }
   if (seed < 0 || !(occ(seed) > 0.0)) return out;
 
-  // The contiguous run of bins at or above the threshold that contains the seed.
+  // The contiguous run of bins at or above the threshold that contains the seed. It does not cross
+  // the top (bins 0 and n - 1 meet at ±180°): the toe lies on the falling side, the shoulder on the
+  // rising side, and a layer that stays occupied over the top has no end there.
   const auto sector_at = [&](double threshold) {
     Sector s{seed, seed};
-    while (s.hi - s.lo + 1 < n && occ(s.hi + 1) >= threshold) ++s.hi;
-    while (s.hi - s.lo + 1 < n && occ(s.lo - 1) >= threshold) --s.lo;
+    while (s.hi + 1 < n && occ(s.hi + 1) >= threshold) ++s.hi;
+    while (s.lo > 0 && occ(s.lo - 1) >= threshold) --s.lo;
     return s;
   };
   const auto median_of = [&](const Sector& s) {
@@ -134,16 +129,16 @@ ChargeShapeResult ChargeShape::result() const {
     if (next == sector) break;
     sector = next;
   }
-  if (sector.hi - sector.lo + 1 >= n) return out;  // a closed ring: no toe, no shoulder
-
   // Linear interpolation of the occupancy between the centres of the last bin in and the first out.
   const auto crossing_deg = [&](long inside, long outside) {
     const double fraction = (occ(inside) - threshold) / (occ(inside) - occ(outside));
     return centre_deg(inside) + fraction * (centre_deg(outside) - centre_deg(inside));
   };
-  out.toe_deg = wrap_half_turn_deg(crossing_deg(sector.lo, sector.lo - 1));
-  out.shoulder_deg = wrap_half_turn_deg(crossing_deg(sector.hi, sector.hi + 1));
-  out.valid = true;
+  // An end that reached the top is not an end: the layer there is carried over (centrifuging), and
+  // that side is left NaN.
+  if (sector.lo > 0) out.toe_deg = crossing_deg(sector.lo, sector.lo - 1);
+  if (sector.hi + 1 < n) out.shoulder_deg = crossing_deg(sector.hi, sector.hi + 1);
+  out.valid = sector.lo > 0 && sector.hi + 1 < n;
   return out;
 }
 

@@ -16,7 +16,9 @@
 // between the centres of the last bin above and the first bin below that level. A sharp end is then
 // found to within a small fraction of a bin. A free surface that meets the shell at a shallow angle
 // γ is reported where it crosses the middle of the annulus, i.e. about 1.25·d_mean / (R·tan γ) rad
-// inside the point where it reaches the shell itself.
+// inside the point where it reaches the shell itself. The sector is not followed across the top
+// (±180°): if the layer stays occupied up to there, balls are carried over (centrifuging) and that
+// side has no end.
 #pragma once
 
 #include <cstddef>
@@ -38,10 +40,12 @@ struct ChargeShapeSettings {
 
 struct ChargeShapeResult {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  bool valid = false;  // false without snapshots, without a charge at the bottom, or when the
-                       // occupied sector closes on itself (a centrifuging charge has no ends)
-  double toe_deg = kNaN;
-  double shoulder_deg = kNaN;
+  // true when both ends were found. false without snapshots, without a charge at the bottom, or
+  // when the occupied sector reaches the top (±180°) on either side: a layer carried over the top
+  // (a partly or wholly centrifuging charge) has no end there. The end that was found is kept.
+  bool valid = false;
+  double toe_deg = kNaN;       // NaN when the occupied layer runs over the top on the falling side
+  double shoulder_deg = kNaN;  // NaN when the occupied layer runs over the top on the rising side
   int snapshots = 0;
 };
 

@@ -202,6 +202,29 @@ TEST(ChargeShape, NoChargeOrACentrifugedRingHasNoEnds) {
   EXPECT_FALSE(shape_of({ring}, +1).valid);
 }
 
+// A charge with a layer carried over the top on the rising side (balls held against the shell past
+// the shoulder, as 12 mm lifters do at J = 0.2): above half the charge's occupancy up to 180°. The
+// layer has no shoulder; the toe is still found. Followed across the top, the sector would end on
+// the falling side and give a "shoulder" near -150°.
+TEST(ChargeShape, ALayerCarriedOverTheTopHasNoShoulder) {
+  const int sign = +1;
+  Snapshot charge = sector_charge(-42.0, 128.0, sign, 11);
+  const double layer_m = kMillRadius_m - 2.0 * kBallRadius_m;
+  // 70 % of the charge's density in the outer annulus from the shoulder over the top to -150°
+  // (the charge: 20 000 balls over 170°, about 225 a bin in the counted annulus; the layer: 2 600
+  // over 82° of the outermost ring of centres, about 160 a bin).
+  const Snapshot carried = uniform_charge(2600, 12, sign, [=](double phi, double rho) {
+    return rho > layer_m && (phi > 128.0 || phi < -150.0);
+  });
+  charge.positions_m.insert(charge.positions_m.end(), carried.positions_m.begin(),
+                            carried.positions_m.end());
+  charge.radii_m.insert(charge.radii_m.end(), carried.radii_m.begin(), carried.radii_m.end());
+  const ChargeShapeResult r = shape_of({charge}, sign);
+  EXPECT_FALSE(r.valid);
+  EXPECT_TRUE(std::isnan(r.shoulder_deg));
+  EXPECT_NEAR(r.toe_deg, -42.0, kEndTolerance_deg);
+}
+
 TEST(ChargeShape, RejectsBadInput) {
   EXPECT_THROW(ChargeShape{ChargeShapeSettings{}}, millsim::InputError);  // no mill radius
   ChargeShapeSettings sign = settings_for(+1);
