@@ -20,6 +20,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)  # runs over ranks: mpirun -np N millsim run (parallel/)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # CRC-32 of checkpoint files
 find_package(PkgConfig REQUIRED)
@@ -38,7 +39,7 @@ target_include_directories(millsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(millsim_lib PRIVATE ${MILLSIM_WARNINGS})
 target_compile_definitions(millsim_lib PUBLIC MILLSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(millsim_lib PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
-                                         OpenMP::OpenMP_CXX PkgConfig::TOMLPP ZLIB::ZLIB)
+                                         OpenMP::OpenMP_CXX MPI::MPI_CXX PkgConfig::TOMLPP ZLIB::ZLIB)
 
 if(MILLSIM_BUILD_APP)
   add_executable(millsim app/main.cpp)

@@ -6,6 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   zlib1g-dev
+  libopenmpi-dev openmpi-bin  # mpirun -np N millsim run (docs/parallel.md)
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-numpy python3-matplotlib
   # Sanitizer and fuzz builds (scripts/sanitize.sh): clang, its sanitizer and libFuzzer runtimes,

@@ -54,3 +54,24 @@ endif()
 # Hostile input: corpus replay and deterministic mutations (label fuzz), and with
 # MILLSIM_BUILD_FUZZERS the libFuzzer targets.
 add_subdirectory(fuzz)
+
+# Runs over ranks (label mpi): the tests of tests/mpi under mpiexec on 2 ranks, and on one. As
+# root, Open MPI needs OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM); --oversubscribe lets 2 ranks run on a
+# machine that reports one slot.
+file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+if(MPI_TEST_SOURCES)
+  add_executable(mpi_tests ${MPI_TEST_SOURCES})
+  target_compile_options(mpi_tests PRIVATE ${MILLSIM_WARNINGS})
+  target_link_libraries(mpi_tests PRIVATE millsim_lib GTest::gtest)
+  target_compile_definitions(mpi_tests PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(MILLSIM_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  foreach(ranks 1 2)
+    add_test(NAME mpi.ranks${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe
+                     $<TARGET_FILE:mpi_tests>)
+    # RUN_SERIAL: ranks wait for each other by polling, and a test beside them on the two cores
+    # would slow every collective.
+    set_tests_properties(mpi.ranks${ranks} PROPERTIES LABELS mpi ENVIRONMENT "${MILLSIM_MPI_ENV}"
+                         TIMEOUT 600 RUN_SERIAL TRUE)
+  endforeach()
+endif()

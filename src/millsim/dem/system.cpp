@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
@@ -55,6 +56,20 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
     wall_slots_[buf].resize(n);
     wall_slot_count_[buf].assign(n, 0);
   }
+  dissipated_normal_.assign(n, 0.0);
+  dissipated_tangential_.assign(n, 0.0);
+  dissipated_rolling_.assign(n, 0.0);
+  resize_per_ball(n);
+  gid_.resize(n);
+  std::iota(gid_.begin(), gid_.end(), Index{0});
+  owned_.assign(n, 1);
+  owned_count_ = global_balls_ = n;
+  ball_ball_weights_ = stability_weights(ball_ball_);
+  ball_wall_weights_ = stability_weights(ball_wall_);
+}
+
+void DemSystem::resize_per_ball(std::size_t n) {
+  // The results of one evaluation, recomputed by the next: sized, not carried.
   wall_force_.assign(n, Vec3::Zero());
   wall_torque_.assign(n, Vec3::Zero());
   wall_drive_torque_.assign(n, 0.0);
@@ -62,15 +77,10 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   wall_elastic_.assign(n, 0.0);
   wall_surface_torque_.assign(n * walls_.size(), 0.0);
   wall_surface_force_.assign(n * walls_.size(), Vec3::Zero());
-  dissipated_normal_.assign(n, 0.0);
-  dissipated_tangential_.assign(n, 0.0);
-  dissipated_rolling_.assign(n, 0.0);
   overlap_ratio_.assign(n, 0.0);
   contact_omega2_.assign(n, 0.0);
   external_force_N_.assign(n, Vec3::Zero());
   external_torque_Nm_.assign(n, Vec3::Zero());
-  ball_ball_weights_ = stability_weights(ball_ball_);
-  ball_wall_weights_ = stability_weights(ball_wall_);
 }
 
 void DemSystem::set_wall_motion(double angle_rad, double omega_rad_s) {
@@ -97,7 +107,7 @@ void DemSystem::rebuild_neighbours() {
         "ball {} left the simulation domain at step {} (position {:.4g}, {:.4g}, {:.4g} m): it "
         "escaped through a wall or its motion became unstable; reduce the time step "
         "(contact.dt_fraction) or check the wall geometry",
-        outside, steps_, p[0], p[1], p[2]));
+        gid_[outside], steps_, p[0], p[1], p[2]));
   }
   const double skin = settings_.skin_m;
   std::vector<Index> count(n + 1, 0);
@@ -105,8 +115,10 @@ void DemSystem::rebuild_neighbours() {
   auto visit = [&](std::size_t i, auto&& on_partner) {
     const Vec3& xi = balls_.position_m[i];
     const double ri = balls_.radius_m[i];
+    const bool ghost_i = owned_[i] == 0;
     grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
       if (static_cast<std::size_t>(j) <= i) return;
+      if (ghost_i && owned_[j] == 0) return;  // two ghosts: their owners evaluate the pair
       const double reach = ri + balls_.radius_m[j] + skin;
       if ((balls_.position_m[j] - xi).squaredNorm() < reach * reach) on_partner(j);
     });
@@ -124,19 +136,37 @@ void DemSystem::rebuild_neighbours() {
     Index k = count[i];
     visit(i, [&](Index j) { partner[k++] = j; });
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
-    // Carry contact history over from the old list (both partner lists are sorted).
+    // Carry contact history over from the old list, matched by global number (both partner lists
+    // are sorted, and the balls held here are in increasing global number). On one rank the
+    // numbers are the indices and the ball is where it was.
     if (!start_.empty()) {
-      Index old = start_[i];
-      const Index old_end = start_[i + 1];
+      const Index g = gid_[i];
+      Index oi = static_cast<Index>(i);
+      if (comm_) {
+        const auto at = std::lower_bound(list_gid_.begin(), list_gid_.end(), g);
+        oi = at != list_gid_.end() && *at == g ? static_cast<Index>(at - list_gid_.begin()) : -1;
+      }
+      Index old = oi >= 0 ? start_[oi] : 0;
+      const Index old_end = oi >= 0 ? start_[oi + 1] : 0;
+      const auto old_gid = [&](Index p) { return comm_ ? list_gid_[p] : p; };
       for (Index m = count[i]; m < count[i + 1]; ++m) {
-        while (old < old_end && partner_[old] < partner[m]) ++old;
-        if (old < old_end && partner_[old] == partner[m]) {
+        const Index gj = gid_[partner[m]];
+        while (old < old_end && old_gid(partner_[old]) < gj) ++old;
+        if (old < old_end && old_gid(partner_[old]) == gj) {
           history[m] = pair_history_[old];
           active[m] = pair_active_[old];  // a contact in progress is not a new impact
+        } else if (!arrived_history_.empty()) {
+          const auto it = arrived_history_.find(pair_key(g, gj));
+          if (it != arrived_history_.end()) {
+            history[m] = it->second.first;
+            active[m] = it->second.second;
+          }
         }
       }
     }
   });
+  arrived_history_.clear();
+  list_gid_ = gid_;
   start_ = std::move(count);
   partner_ = std::move(partner);
   pair_history_ = std::move(history);
@@ -182,9 +212,12 @@ void DemSystem::pair_forces(std::size_t i) {
       if (dist2 >= rsum * rsum) {
         pair_impact_J_[k] = 0.0;
         if (pair_active_[k]) {
-          // The springs' energy is lost with the contact: book it as dissipated.
-          dissipated_tangential_[i] += pair_history_[k].tangential_energy_J;
-          dissipated_rolling_[i] += pair_history_[k].rolling_energy_J;
+          // The springs' energy is lost with the contact: book it as dissipated (on the rank of
+          // ball i, which books the pair).
+          if (owned_[i]) {
+            dissipated_tangential_[i] += pair_history_[k].tangential_energy_J;
+            dissipated_rolling_[i] += pair_history_[k].rolling_energy_J;
+          }
           pair_history_[k] = ContactHistory{};
           pair_work_[k] = ContactWork{};
           pair_force_[k].setZero();
@@ -339,7 +372,12 @@ void DemSystem::compute_forces(bool final_kick) {
     overlap_ratio_[b] = 0.0;
     contact_omega2_[b] = 0.0;
     pair_forces(b);
-    wall_forces(b);
+    if (owned_[b]) {
+      wall_forces(b);
+    } else {  // a ghost: its owner evaluates its walls
+      wall_slot_count_[wall_buffer_][b] = 0;
+      wall_drive_torque_[b] = wall_power_[b] = wall_elastic_[b] = 0.0;
+    }
   });
 
   // Gather per ball in a fixed order: forward pairs, reverse pairs, walls, gravity.
@@ -347,6 +385,10 @@ void DemSystem::compute_forces(bool final_kick) {
   const Vec3 g = settings_.gravity_m_s2;
   const double half_dt = 0.5 * settings_.dt_s;
   parallel_for(n, [&](std::size_t b) {
+    if (!owned_[b]) {
+      unsound_[b] = 0;  // a ghost's state is its owner's to integrate and check
+      return;
+    }
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (Index k = start_[b]; k < start_[b + 1]; ++k) {
       f += pair_force_[k];
@@ -381,17 +423,38 @@ void DemSystem::compute_forces(bool final_kick) {
       wall_loads_[s].force_N += wall_surface_force_[b * n_surf + s];
     }
   }
+  // Pairs are booked by ball i (the lower global number): a pair across a cut counts once.
   std::size_t pair_contacts = 0;
-  for (std::uint8_t a : pair_active_) pair_contacts += a;
-  // The impacts of this evaluation, in pair and ball order.
   pair_impacts_J_.clear();
-  for (double e : pair_impact_J_)
-    if (e > 0.0) pair_impacts_J_.push_back(e);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!owned_[i]) continue;
+    for (Index k = start_[i]; k < start_[i + 1]; ++k) {
+      pair_contacts += pair_active_[k];
+      if (pair_impact_J_[k] > 0.0) pair_impacts_J_.push_back(pair_impact_J_[k]);
+    }
+  }
   wall_impacts_J_.clear();
   for (std::size_t b = 0; b < n; ++b)
     for (int c = 0; c < wall_slot_count_[wall_buffer_][b]; ++c)
       if (wall_slots_[wall_buffer_][b][c].impact_J > 0.0)
         wall_impacts_J_.push_back(wall_slots_[wall_buffer_][b][c].impact_J);
+  if (comm_) {
+    std::vector<double> sums = {torque, power, static_cast<double>(wall_contacts),
+                                static_cast<double>(pair_contacts)};
+    for (const auto& load : wall_loads_) {
+      sums.push_back(load.torque_z_Nm);
+      for (int a = 0; a < 3; ++a) sums.push_back(load.force_N[a]);
+    }
+    comm_->sum(sums);
+    torque = sums[0];
+    power = sums[1];
+    wall_contacts = static_cast<std::size_t>(sums[2]);
+    pair_contacts = static_cast<std::size_t>(sums[3]);
+    for (std::size_t s = 0; s < n_surf; ++s) {
+      wall_loads_[s].torque_z_Nm = sums[4 + 4 * s];
+      wall_loads_[s].force_N = Vec3(sums[5 + 4 * s], sums[6 + 4 * s], sums[7 + 4 * s]);
+    }
+  }
   drive_torque_Nm_ = torque;
   drive_work_J_ += power * settings_.dt_s * (steps_ > 0 ? 1.0 : 0.0);
   pair_contacts_ = pair_contacts;
@@ -423,6 +486,7 @@ void DemSystem::check_state() const {
   // most basic one: a non-finite state, a ball outside the mill, a step beyond the stability
   // limit, an overlap beyond the safe fraction.
   for (std::size_t b = 0; b < n; ++b) {
+    if (!owned_[b]) continue;  // a ghost is checked by its owner
     const Vec3& x = balls_.position_m[b];
     const Vec3& v = balls_.velocity_m_s[b];
     const Vec3& w = balls_.omega_rad_s[b];
@@ -439,10 +503,11 @@ void DemSystem::check_state() const {
           "non-finite value: ball {} has a non-finite {} at t = {:.6g} s (step {}): the "
           "integration became unstable; reduce the time step (contact.dt_fraction or "
           "contact.dt_s)",
-          b, what, t, steps_));
+          gid_[b], what, t, steps_));
   }
   if (settings_.containment_radius_m > 0.0) {
     for (std::size_t b = 0; b < n; ++b) {
+      if (!owned_[b]) continue;
       const Vec3& x = balls_.position_m[b];
       const double r = balls_.radius_m[b];
       const double rho = std::hypot(x.x(), x.y());
@@ -456,14 +521,15 @@ void DemSystem::check_state() const {
             "[{:.4g}, {:.4g}] m): the liner surface has a gap (check mill.liner_stl), or the "
             "impact was too fast for the contact stiffness and time step (reduce "
             "contact.dt_fraction)",
-            b, through_shell ? "the shell" : "an end wall", t, steps_, x.x(), x.y(), x.z(), rho,
-            settings_.containment_radius_m, settings_.containment_z_min_m,
+            gid_[b], through_shell ? "the shell" : "an end wall", t, steps_, x.x(), x.y(), x.z(),
+            rho, settings_.containment_radius_m, settings_.containment_z_min_m,
             settings_.containment_z_max_m));
     }
   }
   const double dt = settings_.dt_s;
   const double limit = settings_.stability_fraction * 2.0;
   for (std::size_t b = 0; b < n; ++b) {
+    if (!owned_[b]) continue;
     if (!(dt * dt * contact_omega2_[b] <= limit * limit)) {
       const double omega = std::sqrt(contact_omega2_[b]);
       throw InstabilityError(fmt::format(
@@ -473,17 +539,18 @@ void DemSystem::check_state() const {
           "above {} of that ({:.4g} s) and dt is {:.4g} s. The impacts are harder than the time "
           "step was chosen for: raise contact.reference_speed_m_s to the fastest impact speed, or "
           "reduce contact.dt_fraction (or contact.dt_s)",
-          t, steps_, b, omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
+          t, steps_, gid_[b], omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
     }
   }
   for (std::size_t b = 0; b < n; ++b) {
+    if (!owned_[b]) continue;
     if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction)) {
       throw InstabilityError(fmt::format(
           "overlap beyond the safe fraction: ball {} overlaps a neighbour or wall by {:.3g} of its "
           "radius at t = {:.6g} s (step {}; limit contact.max_overlap_fraction = {}): the contacts "
           "are too soft for the impact speeds or the time step is too large; raise the stiffness "
           "(youngs_modulus_Pa, contact.linear_stiffness_N_m) or reduce contact.dt_fraction",
-          b, overlap_ratio_[b], t, steps_, settings_.max_overlap_fraction));
+          gid_[b], overlap_ratio_[b], t, steps_, settings_.max_overlap_fraction));
     }
   }
 }
@@ -499,6 +566,7 @@ void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
   const std::size_t n = balls_.size();
   // Velocity Verlet: first half kick and drift.
   parallel_for(n, [&](std::size_t b) {
+    if (!owned_[b]) return;  // ghosts move with their owners (update_ghosts)
     balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
     balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
     balls_.position_m[b] += dt * balls_.velocity_m_s[b];
@@ -509,17 +577,28 @@ void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
   double max_disp2 = 0.0;
   bool finite = true;
   for (std::size_t b = 0; b < n; ++b) {
+    if (!owned_[b]) continue;
     const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
     if (!(d2 <= max_disp2)) max_disp2 = d2;
     finite = finite && std::isfinite(d2);
   }
   if (!finite) check_state();  // names the ball and the value before the grid sees it
+  if (comm_) max_disp2 = comm_->max(max_disp2);  // every rank rebuilds at the same step
   const double half_skin = 0.5 * settings_.skin_m;
-  if (!(max_disp2 < half_skin * half_skin)) rebuild_neighbours();
+  if (!(max_disp2 < half_skin * half_skin)) {
+    if (comm_)
+      redistribute();
+    else
+      rebuild_neighbours();
+  } else if (comm_) {
+    update_ghosts(/*positions=*/true);
+  }
 }
 
 void DemSystem::end_step() {
   compute_forces(/*final_kick=*/true);
+  // The dissipation of a pair across a cut needs its ghost partner's full-step velocity.
+  if (comm_) update_ghosts(/*positions=*/false);
   book_dissipation();
 }
 
@@ -529,6 +608,7 @@ void DemSystem::book_dissipation() {
   const double dt = settings_.dt_s;
   const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
   parallel_for(balls_.size(), [&](std::size_t i) {
+    if (!owned_[i]) return;  // pairs of a ghost i are booked by its owner
     double dn = 0.0, dtan = 0.0, dr = 0.0;
     const Vec3& vi = balls_.velocity_m_s[i];
     const Vec3& wi = balls_.omega_rad_s[i];
@@ -562,6 +642,7 @@ EnergyBudget DemSystem::energy() const {
   EnergyBudget e;
   const Vec3 g = settings_.gravity_m_s2;
   for (std::size_t b = 0; b < balls_.size(); ++b) {
+    if (!owned_[b]) continue;
     e.kinetic_J += 0.5 * balls_.mass_kg[b] * balls_.velocity_m_s[b].squaredNorm() +
                    0.5 * balls_.inertia_kg_m2[b] * balls_.omega_rad_s[b].squaredNorm();
     e.potential_J -= balls_.mass_kg[b] * g.dot(balls_.position_m[b]);
@@ -570,7 +651,24 @@ EnergyBudget DemSystem::energy() const {
     e.dissipated_tangential_J += dissipated_tangential_[b];
     e.dissipated_rolling_J += dissipated_rolling_[b];
   }
-  for (double v : pair_elastic_) e.elastic_J += v;
+  for (std::size_t i = 0; i < balls_.size(); ++i)
+    if (owned_[i])
+      for (Index k = start_[i]; k < start_[i + 1]; ++k) e.elastic_J += pair_elastic_[k];
+  if (comm_) {
+    std::array<double, 6> sums = {e.kinetic_J,
+                                  e.potential_J,
+                                  e.elastic_J,
+                                  e.dissipated_normal_J,
+                                  e.dissipated_tangential_J,
+                                  e.dissipated_rolling_J};
+    comm_->sum(sums);
+    e.kinetic_J = sums[0];
+    e.potential_J = sums[1];
+    e.elastic_J = sums[2];
+    e.dissipated_normal_J = sums[3];
+    e.dissipated_tangential_J = sums[4];
+    e.dissipated_rolling_J = sums[5];
+  }
   e.drive_work_J = drive_work_J_;
   return e;
 }

@@ -7,8 +7,11 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "millsim/core/comm.hpp"
+#include "millsim/core/slabs.hpp"
 #include "millsim/dem/balls.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/geometry/surface.hpp"
@@ -115,6 +118,28 @@ class DemSystem {
   std::vector<Vec3>& external_force_N() { return external_force_N_; }
   std::vector<Vec3>& external_torque_Nm() { return external_torque_Nm_; }
 
+  // Spreads the system over the ranks of `comm` in slabs along z (parallel runs, DESIGN.md §8).
+  // Every rank calls it with the same full set of balls, before initialise(); each then keeps the
+  // balls whose centres lie in its slab and holds copies (ghosts) of the other ranks' balls within
+  // contact reach of it, renewed at every step. Balls change rank at the neighbour-list rebuilds,
+  // with their wall and pair contact histories. A pair across a cut is evaluated on both ranks in
+  // the order of the balls' global numbers, as one rank would evaluate it, and its energies and
+  // impacts are booked on the rank of its lower-numbered ball: the trajectories are those of one
+  // rank bit for bit, and only sums over balls (torque, energies) differ by round-off.
+  // Reductions (drive torque, wall loads, contact counts, energy()) are over all ranks. `comm`
+  // must outlive the system.
+  void distribute(const Comm& comm, Slabs slabs);
+  bool distributed() const { return comm_ != nullptr; }
+  // The balls this rank holds are its own ones and ghosts, in increasing global number.
+  bool is_owned(std::size_t b) const { return owned_[b] != 0; }
+  Index global_id(std::size_t b) const { return gid_[b]; }
+  std::size_t owned_count() const { return owned_count_; }
+  std::size_t global_ball_count() const { return global_balls_; }
+  const Slabs& slabs() const { return slabs_; }
+  // Collective: every ball's state in global order on `root` (ghosts left out), empty elsewhere.
+  // One rank: a copy of balls().
+  Balls gather_balls(int root = 0) const;
+
   // Normal impact energies ½ m* v_n² of the contacts that began in the last evaluation, ball-ball
   // and ball-wall (collision energy spectra).
   const std::vector<double>& pair_impacts_J() const { return pair_impacts_J_; }
@@ -155,6 +180,16 @@ class DemSystem {
   bool ball_is_sound(std::size_t ball) const;  // finite, inside, stable, overlap within limits
   void check_state() const;
   void book_dissipation();
+  // Distributed runs: migration of balls to the rank of their slab and new ghosts (at a rebuild),
+  // and the renewal of the ghosts' state from their owners (every step).
+  void redistribute();
+  void update_ghosts(bool positions);
+  void resize_per_ball(std::size_t n);
+  // One key for the pair of balls with global numbers gi < gj.
+  static std::uint64_t pair_key(Index gi, Index gj) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(gi)) << 32) |
+           static_cast<std::uint32_t>(gj);
+  }
 
   Balls balls_;
   PairLaw ball_ball_;
@@ -205,6 +240,19 @@ class DemSystem {
   std::vector<double> pair_impact_J_;  // per pair: impact energy if it began this evaluation
   std::vector<double> pair_impacts_J_, wall_impacts_J_;
   std::vector<Vec3> external_force_N_, external_torque_Nm_;
+
+  // Distribution over ranks (none: comm_ is null, every ball is owned, global id = index).
+  const Comm* comm_ = nullptr;
+  Slabs slabs_;
+  double halo_m_ = 0.0;              // a ghost is sent to every rank whose slab is nearer than this
+  std::vector<Index> gid_;           // global number of each ball held here (ascending)
+  std::vector<std::uint8_t> owned_;  // 1: integrated here; 0: a ghost of another rank's ball
+  std::size_t owned_count_ = 0, global_balls_ = 0;
+  std::vector<std::vector<Index>> ghost_send_, ghost_recv_;  // per rank: balls sent, ghosts filled
+  std::vector<Index> list_gid_;  // global numbers of the balls when the neighbour list was built
+  // Pair histories that came with migrating balls, by global pair key, for the next rebuild.
+  std::unordered_map<std::uint64_t, std::pair<ContactHistory, std::uint8_t>> arrived_history_;
+
   double drive_torque_Nm_ = 0.0;
   double drive_work_J_ = 0.0;
   std::vector<WallLoad> wall_loads_;
