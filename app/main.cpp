@@ -16,6 +16,7 @@
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
 #include "millsim/geometry/stl.hpp"
+#include "millsim/parallel/mpi.hpp"
 #include "millsim/sim/checkpoint.hpp"
 #include "millsim/sim/postprocess.hpp"
 #include "millsim/sim/power_reference.hpp"
@@ -32,7 +33,7 @@ extern "C" void on_signal(int) {
   g_stop.store(true);
 }
 
-void print_info(const millsim::sim::Simulation& sim) {
+void print_info(const millsim::sim::Simulation& sim, int ranks) {
   const auto& i = sim.info();
   const auto& s = sim.scenario();
   const int threads = s.threads > 0 ? s.threads : millsim::thread_count();
@@ -57,6 +58,23 @@ void print_info(const millsim::sim::Simulation& sim) {
                i.contact_time_s, i.reference_speed_m_s);
     fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s,
                i.contact_time_s / i.dt_s);
+  }
+  if (sim.has_dem() && ranks > 1) {
+    const millsim::sim::SlabLoad load = sim.slab_load(ranks);
+    std::string cuts, balls, ghosts;
+    std::size_t most = 0;
+    for (std::size_t r = 0; r < load.balls.size(); ++r) {
+      balls += fmt::format("{}{}", r ? " / " : "", load.balls[r]);
+      ghosts += fmt::format("{}{}", r ? " / " : "", load.ghosts[r]);
+      most = std::max(most, load.balls[r]);
+    }
+    for (double c : load.cuts_m) cuts += fmt::format("{}{:.4g}", cuts.empty() ? "" : ", ", c);
+    const double mean = static_cast<double>(i.balls) / ranks;
+    fmt::print("decomposition       {} ranks, slabs along the axis cut at z = {} m\n", ranks, cuts);
+    fmt::print(
+        "load balance        balls per rank {} (the largest {:.1f} % above the mean); ghosts per "
+        "rank {} (within {:.3g} m of a slab)\n",
+        balls, 100.0 * (static_cast<double>(most) / mean - 1.0), ghosts, load.halo_m);
   }
   if (sim.has_structure()) {
     const auto& st = s.structure;
@@ -155,7 +173,9 @@ void print_info(const millsim::sim::Simulation& sim) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int millsim_main(int argc, char** argv) {
   CLI::App app{
       "millsim: simulator of tumbling (ball) mills: DEM charge, rotating mill, torque "
       "processed like the laboratory experiment"};
@@ -186,6 +206,10 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "Print what a scenario builds, without running it");
   info->add_option("case", case_file, "Scenario file (TOML)")->required();
   info->add_option("--set", sets, "Override a scenario key: --set key=value (repeatable)");
+  int info_ranks = 0;
+  info->add_option("--ranks", info_ranks,
+                   "Show the decomposition over N ranks (default: the ranks of mpirun, else 1)")
+      ->check(CLI::Range(1, 4096));
 
   auto* geometry = app.add_subcommand(
       "geometry", "Write the scenario's mill surfaces as binary STL files (in metres, mill frame)");
@@ -366,7 +390,8 @@ int main(int argc, char** argv) {
       sim.resume_from(std::move(*checkpoint));
     }
     if (*info) {
-      print_info(sim);
+      if (millsim::parallel::world().rank() == 0)
+        print_info(sim, info_ranks > 0 ? info_ranks : millsim::parallel::world().size());
       return millsim::kExitOk;
     }
     if (*geometry) {
@@ -386,10 +411,12 @@ int main(int argc, char** argv) {
     // A file-size limit (ulimit -f) then fails the write with EFBIG, reported like a full disk,
     // instead of killing the process mid-write.
     std::signal(SIGXFSZ, SIG_IGN);
-    if (!quiet) print_info(sim);
+    // Over several ranks, rank 0 speaks for the run.
+    const bool root = millsim::parallel::world().rank() == 0;
+    if (!quiet && root) print_info(sim, millsim::parallel::world().size());
     millsim::sim::RunOptions options;
     options.out_dir = sim.scenario().output.directory;
-    options.progress = !quiet;
+    options.progress = !quiet && root;
     options.stop_requested = &g_stop;
     nlohmann::json summary;
     try {
@@ -406,8 +433,10 @@ int main(int argc, char** argv) {
                            "`millsim run --resume " +
                            options.out_dir.string() + "`");
     }
-    std::cout << summary.dump(2) << "\n";
-    std::cout << "results in " << options.out_dir.string() << "\n";
+    if (root) {
+      std::cout << summary.dump(2) << "\n";
+      std::cout << "results in " << options.out_dir.string() << "\n";
+    }
     if (!summary.value("completed", false)) {
       std::cerr << "millsim: interrupted; every file written so far is complete (summary.json has "
                    "\"completed\": false)\n";
@@ -424,4 +453,18 @@ int main(int argc, char** argv) {
     std::cerr << "millsim: error: " << e.what() << "\n";
     return millsim::kExitRuntimeError;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Under mpirun: MPI for the run's ranks (DESIGN.md §8); otherwise one rank without MPI.
+  millsim::parallel::Environment mpi(argc, argv);
+  const int code = millsim_main(argc, argv);
+  // A rank that failed alone would leave the others waiting in their next collective: end them
+  // all with its exit code. An interrupted run stops on every rank at the same step.
+  if (millsim::parallel::world().size() > 1 && code != millsim::kExitOk &&
+      code != millsim::kExitInterrupted)
+    millsim::parallel::abort_run(code);
+  return code;
 }

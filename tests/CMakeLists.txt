@@ -35,6 +35,10 @@ if(MILLSIM_BUILD_APP)
     add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:millsim> ${PROJECT_SOURCE_DIR})
     set_tests_properties(cli.${name} PROPERTIES LABELS cli)
   endforeach()
+  # Two ranks polling for each other: alone on the two cores.
+  if(TEST cli.mpi_run)
+    set_tests_properties(cli.mpi_run PROPERTIES LABELS "cli;mpi" RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # ThreadSanitizer canary (tsan preset only): a race-free and a racy parallel_for, to show that

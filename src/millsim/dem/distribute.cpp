@@ -56,15 +56,15 @@ void DemSystem::distribute(const Comm& comm, Slabs slabs) {
   comm_ = &comm;
   slabs_ = std::move(slabs);
   // Every rank holds the whole charge here, so max_radius_m_ is the global largest radius.
-  halo_m_ = 2.0 * max_radius_m_ + settings_.skin_m;
+  halo_m_ = halo_m();
   list_gid_.clear();
   // Each rank keeps the balls of its slab; the others are dropped here, and come back as ghosts.
   for (std::size_t b = 0; b < balls_.size(); ++b)
     owned_[b] = slabs_.owner(balls_.position_m[b].z()) == comm.rank() ? 1 : 0;
-  redistribute();
+  redistribute(/*rebuild=*/false);  // initialise() builds the first neighbour list
 }
 
-void DemSystem::redistribute() {
+void DemSystem::redistribute(bool rebuild) {
   const int ranks = comm_->size(), me = comm_->rank();
   const std::size_t n = balls_.size();
   const int buf = wall_buffer_;  // the last evaluation's wall contacts
@@ -225,7 +225,7 @@ void DemSystem::redistribute() {
   }
   // Every ball is owned by exactly one rank: the counts add up to the charge.
   global_balls_ = static_cast<std::size_t>(comm_->sum(static_cast<long long>(owned_count_)));
-  rebuild_neighbours();
+  if (rebuild) rebuild_neighbours();
 }
 
 void DemSystem::update_ghosts(bool positions) {

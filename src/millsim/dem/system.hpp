@@ -136,6 +136,9 @@ class DemSystem {
   std::size_t owned_count() const { return owned_count_; }
   std::size_t global_ball_count() const { return global_balls_; }
   const Slabs& slabs() const { return slabs_; }
+  // A rank holds as ghosts the other ranks' balls whose centres lie within this of its slab: the
+  // reach of a pair (two largest radii) and the Verlet skin.
+  double halo_m() const { return 2.0 * max_radius_m_ + settings_.skin_m; }
   // Collective: every ball's state in global order on `root` (ghosts left out), empty elsewhere.
   // One rank: a copy of balls().
   Balls gather_balls(int root = 0) const;
@@ -182,7 +185,7 @@ class DemSystem {
   void book_dissipation();
   // Distributed runs: migration of balls to the rank of their slab and new ghosts (at a rebuild),
   // and the renewal of the ghosts' state from their owners (every step).
-  void redistribute();
+  void redistribute(bool rebuild = true);
   void update_ghosts(bool positions);
   void resize_per_ball(std::size_t n);
   // One key for the pair of balls with global numbers gi < gj.

@@ -23,6 +23,7 @@
 #include "millsim/io/spectra_csv.hpp"
 #include "millsim/io/torque_csv.hpp"
 #include "millsim/io/vtk.hpp"
+#include "millsim/parallel/mpi.hpp"
 #include "millsim/sim/charge.hpp"
 #include "millsim/sim/dem_fem_stepper.hpp"
 #include "millsim/sim/limits.hpp"
@@ -86,8 +87,16 @@ std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
 
 }  // namespace
 
-Simulation::Simulation(Scenario scenario) : scenario_(std::move(scenario)) {
+Simulation::Simulation(Scenario scenario)
+    : scenario_(std::move(scenario)), comm_(&parallel::world()) {
   const Scenario& s = scenario_;
+  if (comm_->size() > 1 && (s.pulp.enabled || s.structure.fe))
+    throw InputError(s.pulp.enabled ? "pulp.enabled" : "structure.model",
+                     s.pulp.enabled ? "true" : "\"fe\"",
+                     fmt::format("a scenario without pulp and FE structure on {} ranks (the pulp "
+                                 "and the structure are not spread over ranks yet: run this "
+                                 "scenario on one rank, with threads)",
+                                 comm_->size()));
   drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
   info_.critical_speed_rpm = s.drive.critical_speed_rpm;
   info_.speed_rpm = s.drive.speed_rpm;
@@ -329,7 +338,30 @@ void Simulation::build_dem() {
                                 static_cast<double>(info_.balls) * kEstimatedSecondsPerBallStep /
                                 std::max(1, threads);
 
+  initial_z_m_.clear();
+  for (const Vec3& p : balls.position_m) initial_z_m_.push_back(p.z());
   dem_ = std::make_unique<dem::DemSystem>(std::move(balls), bb, bw, std::move(walls), settings);
+  // Over several ranks: slabs of equal length along the axis (DESIGN.md §8).
+  if (comm_->size() > 1)
+    dem_->distribute(*comm_, Slabs::uniform(0.0, s.drum.length_m, comm_->size()));
+}
+
+SlabLoad Simulation::slab_load(int ranks) const {
+  SlabLoad load;
+  if (!dem_ || ranks < 1) return load;
+  const Slabs slabs = Slabs::uniform(0.0, scenario_.drum.length_m, ranks);
+  load.cuts_m = slabs.cuts_m();
+  load.halo_m = dem_->halo_m();
+  load.balls.assign(static_cast<std::size_t>(ranks), 0);
+  load.ghosts.assign(static_cast<std::size_t>(ranks), 0);
+  for (const double z : initial_z_m_) {
+    const int owner = slabs.owner(z);
+    ++load.balls[static_cast<std::size_t>(owner)];
+    for (int r = 0; r < ranks; ++r)
+      if (r != owner && slabs.distance_m(r, z) < load.halo_m)
+        ++load.ghosts[static_cast<std::size_t>(r)];
+  }
+  return load;
 }
 
 void Simulation::build_structure() {
@@ -448,7 +480,23 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     wet_stepper.emplace(*dem, pulp_->mutable_system(), *pulp_->ball_coupling(), pulp_dem_steps_);
   // The pulp on the FE structure (SPH-FEM): its kick joins the balls' load on the structure.
   coupling::SphFemCoupling* pulp_on_structure = pulp ? pulp->structure_coupling() : nullptr;
-  const fs::path out = options.out_dir;
+  // Over several ranks every rank runs the same loop (the reductions are collective) and rank 0
+  // writes the run's files; the others write theirs into a scratch folder removed at the end.
+  const Comm& comm = *comm_;
+  const bool spread = comm.size() > 1;
+  const bool root = comm.rank() == 0;
+  if (spread && resume_)
+    throw InputError("--resume", options.out_dir.string(),
+                     "a run on one rank: runs over several ranks write no checkpoints yet");
+  const fs::path out =
+      root ? options.out_dir : options.out_dir / fmt::format(".rank{}", comm.rank());
+  struct ScratchGuard {
+    fs::path dir;
+    ~ScratchGuard() {
+      std::error_code e;
+      if (!dir.empty()) fs::remove_all(dir, e);
+    }
+  } scratch{root ? fs::path() : out};
   std::error_code ec;
   fs::create_directories(out / "vtk", ec);
   if (ec)
@@ -805,7 +853,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       ++rs.frame;
       return;
     }
-    const dem::Balls& b = dem->balls();
+    const dem::Balls gathered = spread ? dem->gather_balls() : dem::Balls{};
+    const dem::Balls& b = spread ? gathered : dem->balls();
     std::vector<Vec3> contact_force(b.size());
     for (std::size_t i = 0; i < b.size(); ++i)
       contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);
@@ -843,6 +892,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
   auto last_checkpoint = wall_start;
   auto write_checkpoint_now = [&](double t) {
+    if (spread) return;  // not yet over several ranks (refused at --resume above)
     RunState saved = rs;
     saved.torque_csv = {torque_csv->sync(), torque_csv->rows_written()};
     if (full_csv) saved.torque_full_csv = {full_csv->sync(), full_csv->rows_written()};
@@ -928,7 +978,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   bool interrupted = false;
   double t = static_cast<double>(rs.step) * dt;
   while (rs.step < total_steps) {
-    if (options.stop_requested && options.stop_requested->load()) {
+    bool stop = options.stop_requested && options.stop_requested->load();
+    // Over ranks the signal reaches each at its own step: they agree every 16 steps.
+    if (spread) stop = rs.step % 16 == 0 && comm.any(stop);
+    if (stop) {
       interrupted = true;
       break;
     }
@@ -1029,7 +1082,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       }
     }
     if (dem && t >= rs.next_shape_s) {
-      const dem::Balls& b = dem->balls();
+      const dem::Balls gathered = spread ? dem->gather_balls() : dem::Balls{};
+      const dem::Balls& b = spread ? gathered : dem->balls();  // all balls on rank 0
       shape.add_snapshot(b.position_m, b.radius_m);
       rs.pair_contacts_sum += static_cast<double>(dem->pair_contacts());
       ++rs.contact_samples;
@@ -1104,6 +1158,22 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     balance_error = rs.drive_started && supplied > 0.0 ? std::abs(res) / supplied
                                                        : std::numeric_limits<double>::quiet_NaN();
   }
+  if (spread) {  // each rank binned the impacts of its own balls and pairs
+    analysis::ImpactHistogram::State st = impacts.state();
+    const auto sum_counts = [&](std::vector<std::uint64_t>& v) {
+      std::vector<long long> x(v.begin(), v.end());
+      comm.sum(x);
+      v.assign(x.begin(), x.end());
+    };
+    sum_counts(st.counts);
+    sum_counts(st.below);
+    sum_counts(st.above);
+    sum_counts(st.rejected);
+    comm.sum(st.energy_sums_J);
+    comm.sum(st.below_energy_sums_J);
+    comm.sum(st.above_energy_sums_J);
+    impacts.restore(std::move(st));
+  }
   io::write_impact_csv(out / "collisions.csv", impacts);
   // Amplitude spectra of the probes' accelerations after the settling time (shock waves).
   bool spectra_written = false;
@@ -1152,6 +1222,14 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   j["contact_time_s"] = info_.contact_time_s;
   j["wall_time_s"] = wall_time;
   j["threads"] = threads;
+  j["ranks"] = comm.size();
+  if (dem && spread) {
+    std::vector<long long> owned(static_cast<std::size_t>(comm.size()), 0);
+    owned[static_cast<std::size_t>(comm.rank())] = static_cast<long long>(dem->owned_count());
+    comm.sum(owned);
+    j["rank_balls"] = owned;  // balls each rank owned at the end
+    j["rank_slab_cuts_m"] = dem->slabs().cuts_m();
+  }
   j["balls"] = info_.balls;
   j["ball_mass_kg"] = info_.ball_mass_kg;
   j["filling_fraction"] = info_.filling_fraction;

@@ -9,6 +9,7 @@
 
 #include <optional>
 
+#include "millsim/core/comm.hpp"
 #include "millsim/coupling/dem_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
@@ -59,6 +60,14 @@ struct Probe {
   Index node = 0;
 };
 
+// The charge over slabs along the axis (runs over ranks): where the cuts lie, and how many balls
+// each slab owns and holds as ghosts at the start.
+struct SlabLoad {
+  std::vector<double> cuts_m;
+  std::vector<std::size_t> balls, ghosts;
+  double halo_m = 0.0;  // ghosts are the other slabs' balls within this of the slab
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = true;
@@ -80,6 +89,8 @@ class Simulation {
   bool coupled() const { return contact_ != nullptr; }
   const std::vector<Probe>& probes() const { return probes_; }
   const DriveProfile& drive() const { return drive_; }
+  // The initial charge cut into `ranks` slabs of equal length (millsim info; DESIGN.md §8).
+  SlabLoad slab_load(int ranks) const;
   bool has_pulp() const { return pulp_ != nullptr; }
   const PulpModel& pulp() const { return *pulp_; }
 
@@ -94,6 +105,7 @@ class Simulation {
 
  private:
   Scenario scenario_;
+  const Comm* comm_;  // the ranks of the run (parallel::world())
   BuildInfo info_;
   DriveProfile drive_;
   void build_dem();
@@ -106,6 +118,7 @@ class Simulation {
   void settle_charge_for_pulp(const RunOptions& options);
 
   std::unique_ptr<dem::DemSystem> dem_;
+  std::vector<double> initial_z_m_;  // the placed charge's axial positions (slab_load)
   std::unique_ptr<fem::FeSystem> fe_;
   std::unique_ptr<coupling::DemFemContact> contact_;  // balls on the FE structure
   std::vector<dem::PairLaw> fe_laws_;                 // ball-lining, ball-lifter (when coupled)
@@ -125,7 +138,8 @@ inline constexpr double kEstimatedSecondsPerBallStep =
 inline constexpr double kEstimatedSecondsPerPulpParticleStep = 5.0e-6;
 // Measured cost of one element-step of the one-point hexahedron (SALA lining, docs/performance.md).
 inline constexpr double kEstimatedSecondsPerElementStep = 4.5e-7;
-// Measured cost of the DEM-FEM contact per ball-step (dry-elastic.toml, docs/performance.md sec. 4).
+// Measured cost of the DEM-FEM contact per ball-step (dry-elastic.toml, docs/performance.md sec.
+// 4).
 inline constexpr double kEstimatedSecondsPerCoupledBallStep = 4.5e-7;
 
 }  // namespace millsim::sim

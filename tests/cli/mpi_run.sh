@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The dry mill on 2 ranks (mpirun) against 1: the slabs reproduce one rank's trajectories bit for
+# bit, so the torque series, the mean torque, the charge shape and the collision counts agree to
+# round-off (sums over balls in another order); the ball count is conserved; rank 0 writes one
+# set of files and nothing of the other rank is left. Scenarios whose pulp or FE structure is not
+# spread yet are refused with a clear error on every rank.
+set -u
+bin="$1"; src="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+command -v mpirun >/dev/null || fail "mpirun not found (bash scripts/setup.sh installs openmpi-bin)"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+mpi() { mpirun -np 2 --oversubscribe -x OMP_NUM_THREADS "$bin" "$@"; }
+short=(--quiet --end-time 0.35 --set charge.filling_fraction=0.05 --set contact.dt_fraction=0.1
+       --set drive.start_time_s=0.1 --set drive.ramp_time_s=0.05 --set analysis.settling_time_s=0.2
+       --set output.vtk_interval_s=0.1)
+case="$src/cases/sala/dry.toml"
+
+"$bin" info "$case" --ranks 2 > "$tmp/info" || fail "info --ranks 2"
+grep -q "decomposition       2 ranks, slabs along the axis cut at z = 0.225 m" "$tmp/info" ||
+  fail "info: no decomposition line: $(cat "$tmp/info")"
+grep -q "load balance        balls per rank 717 / 650" "$tmp/info" || fail "info: load balance"
+
+"$bin" run "$case" --out "$tmp/one" "${short[@]}" > /dev/null 2> "$tmp/one.err" ||
+  fail "1 rank: $(cat "$tmp/one.err")"
+mpi run "$case" --out "$tmp/two" "${short[@]}" > "$tmp/two.out" 2> "$tmp/two.err" ||
+  fail "2 ranks: $(cat "$tmp/two.err")"
+[[ $(grep -c '"torque_mean_Nm"' "$tmp/two.out") -eq 1 ]] ||
+  fail "2 ranks: the summary was printed by more than rank 0"
+ls -a "$tmp/two" | grep -q '^\.rank' && fail "2 ranks: a rank's scratch folder was left"
+/usr/bin/python3 - "$tmp/one" "$tmp/two" <<'PY' || fail "2 ranks differ from 1"
+import csv, json, os, re, sys
+one, two = sys.argv[1], sys.argv[2]
+a = json.load(open(os.path.join(one, "summary.json")))
+b = json.load(open(os.path.join(two, "summary.json")))
+assert b["ranks"] == 2 and a["ranks"] == 1, (a["ranks"], b["ranks"])
+assert b["completed"] is True
+# Every ball owned by exactly one rank at the end: the counts add up to the charge.
+assert sum(b["rank_balls"]) == b["balls"] == a["balls"] == 228, (b["rank_balls"], b["balls"])
+assert min(b["rank_balls"]) > 0, b["rank_balls"]
+rel = lambda x, y: abs(x - y) / max(abs(y), 1e-30)
+# Round-off of sums over balls in another order, nothing more (the issue asks for 1 %).
+for k in ["torque_mean_Nm", "power_net_W", "torque_std_Nm"]:
+    assert rel(b[k], a[k]) < 1e-9, (k, a[k], b[k])
+assert abs(b["energy_balance_error"] - a["energy_balance_error"]) < 1e-9
+for k in ["toe_angle_deg", "shoulder_angle_deg", "steps", "neighbour_rebuilds"]:
+    assert b[k] == a[k], (k, a[k], b[k])
+ta = list(csv.reader(open(os.path.join(one, "torque.csv"))))[1:]
+tb = list(csv.reader(open(os.path.join(two, "torque.csv"))))[1:]
+assert len(ta) == len(tb) > 30
+for ra, rb in zip(ta, tb):
+    assert ra[0] == rb[0] and abs(float(ra[2]) - float(rb[2])) <= 1e-9 * (1 + abs(float(ra[2]))), (ra, rb)
+ca = list(csv.DictReader(open(os.path.join(one, "collisions.csv"))))
+cb = list(csv.DictReader(open(os.path.join(two, "collisions.csv"))))
+assert [r["ball_ball_count"] for r in ca] == [r["ball_ball_count"] for r in cb]
+assert [r["ball_liner_count"] for r in ca] == [r["ball_liner_count"] for r in cb]
+# One set of frames, every ball in each.
+pvd = open(os.path.join(two, "series.pvd")).read()
+files = re.findall(r'file="([^"]+)"', pvd)
+assert files and all(os.path.exists(os.path.join(two, f)) for f in files)
+balls = [f for f in files if "balls_" in f]
+assert balls
+for f in balls:
+    head = open(os.path.join(two, f), "rb").read(4000).decode("latin-1")
+    assert 'NumberOfPoints="228"' in head, f
+PY
+
+# Not spread yet: refused with the key and what to do, exit code 2, and nothing written.
+mpi run "$src/cases/sala/wet-quick.toml" --out "$tmp/wet" --quiet > "$tmp/wet.out" 2> "$tmp/wet.err"
+code=$?
+[[ $code -eq 2 ]] || fail "wet mill on 2 ranks: exit code $code, expected 2"
+grep -q "pulp.enabled = true: expected a scenario without pulp and FE structure on 2 ranks" "$tmp/wet.err" ||
+  fail "wet mill on 2 ranks: message: $(cat "$tmp/wet.err")"
+[[ -e "$tmp/wet/summary.json" ]] && fail "wet mill on 2 ranks: wrote a summary"
+echo "2 ranks: the dry mill equals 1 rank to round-off, balls conserved, one set of files"
