@@ -23,3 +23,8 @@ target_link_libraries(millsim_export_calculix PRIVATE millsim_lib CLI11::CLI11)
 add_executable(millsim_sph_bench ${CMAKE_CURRENT_SOURCE_DIR}/sph/dam_break_3d.cpp)
 target_compile_options(millsim_sph_bench PRIVATE ${MILLSIM_WARNINGS})
 target_link_libraries(millsim_sph_bench PRIVATE millsim_lib CLI11::CLI11)
+
+# The rank traffic of one DEM step over slabs (bench/mpi/collectives.cpp; docs/performance.md §8).
+add_executable(millsim_mpi_collectives ${CMAKE_CURRENT_SOURCE_DIR}/mpi/collectives.cpp)
+target_compile_options(millsim_mpi_collectives PRIVATE ${MILLSIM_WARNINGS})
+target_link_libraries(millsim_mpi_collectives PRIVATE millsim_lib)

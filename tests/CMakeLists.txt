@@ -38,6 +38,12 @@ if(MILLSIM_BUILD_APP)
   # Two ranks polling for each other: alone on the two cores.
   if(TEST cli.mpi_run)
     set_tests_properties(cli.mpi_run PROPERTIES LABELS "cli;mpi" RUN_SERIAL TRUE)
+    # Open MPI is not instrumented and keeps what MPI_Init allocated to the end: under the
+    # sanitizers the MPI runs are left out (tests/unit/dem/distributed_threads_test.cpp runs the
+    # slabs on in-process ranks there instead).
+    if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+      set_tests_properties(cli.mpi_run PROPERTIES DISABLED TRUE)
+    endif()
   endif()
 endif()
 
@@ -63,7 +69,7 @@ add_subdirectory(fuzz)
 # root, Open MPI needs OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM); --oversubscribe lets 2 ranks run on a
 # machine that reports one slot.
 file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
-if(MPI_TEST_SOURCES)
+if(MPI_TEST_SOURCES AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_executable(mpi_tests ${MPI_TEST_SOURCES})
   target_compile_options(mpi_tests PRIVATE ${MILLSIM_WARNINGS})
   target_link_libraries(mpi_tests PRIVATE millsim_lib GTest::gtest)

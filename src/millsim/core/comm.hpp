@@ -27,8 +27,9 @@ class Comm {
   virtual double max(double value) const = 0;
   virtual double min(double value) const = 0;
   // to[r] is what this rank sends rank r (to.size() == size(); to[rank()] is kept, not sent).
-  // Returns from[r], what rank r sent this one.
-  virtual std::vector<Bytes> exchange(const std::vector<Bytes>& to) const = 0;
+  // Fills from[r] with what rank r sent this one (its buffers are reused: a caller that keeps
+  // `from` between steps allocates nothing once the messages stop growing).
+  virtual void exchange(const std::vector<Bytes>& to, std::vector<Bytes>& from) const = 0;
   // Every rank's buffer, in rank order, on `root`; an empty list elsewhere.
   virtual std::vector<Bytes> gather(const Bytes& mine, int root) const = 0;
 
@@ -52,7 +53,9 @@ class SerialComm final : public Comm {
   void sum(std::span<long long>) const override {}
   double max(double value) const override { return value; }
   double min(double value) const override { return value; }
-  std::vector<Bytes> exchange(const std::vector<Bytes>& to) const override { return to; }
+  void exchange(const std::vector<Bytes>& to, std::vector<Bytes>& from) const override {
+    from = to;
+  }
   std::vector<Bytes> gather(const Bytes& mine, int) const override { return {mine}; }
 };
 

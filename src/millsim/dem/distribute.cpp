@@ -120,7 +120,8 @@ void DemSystem::redistribute(bool rebuild) {
     put_bits(o, pairs);
     for (std::uint64_t p = 0; p < pairs; ++p) put_bits(o, pair_of_ball[b][p]);
   }
-  const std::vector<Bytes> in = comm_->exchange(out);
+  std::vector<Bytes> in;
+  comm_->exchange(out, in);
   for (int r = 0; r < ranks; ++r) {
     if (r == me) continue;
     BitReader rd(in[static_cast<std::size_t>(r)]);
@@ -147,7 +148,8 @@ void DemSystem::redistribute(bool rebuild) {
       send_gid[static_cast<std::size_t>(r)].push_back(rec.gid);
     }
   }
-  const std::vector<Bytes> ghost_in = comm_->exchange(ghost_out);
+  std::vector<Bytes> ghost_in;
+  comm_->exchange(ghost_out, ghost_in);
   std::vector<std::vector<Index>> recv_gid(static_cast<std::size_t>(ranks));
   std::vector<BallRecord> all = std::move(mine);
   owned_count_ = all.size();
@@ -230,17 +232,21 @@ void DemSystem::redistribute(bool rebuild) {
 
 void DemSystem::update_ghosts(bool positions) {
   const int ranks = comm_->size(), me = comm_->rank();
-  std::vector<Bytes> out(static_cast<std::size_t>(ranks));
+  // The buffers live from step to step: after the first steps nothing is allocated here.
+  std::vector<Bytes>& out = ghost_out_;
+  std::vector<Bytes>& in = ghost_in_;
+  out.resize(static_cast<std::size_t>(ranks));
   for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
     Bytes& o = out[static_cast<std::size_t>(r)];
+    o.clear();
+    if (r == me) continue;
     for (Index b : ghost_send_[static_cast<std::size_t>(r)]) {
       if (positions) put_bits(o, balls_.position_m[b]);
       put_bits(o, balls_.velocity_m_s[b]);
       put_bits(o, balls_.omega_rad_s[b]);
     }
   }
-  const std::vector<Bytes> in = comm_->exchange(out);
+  comm_->exchange(out, in);
   for (int r = 0; r < ranks; ++r) {
     if (r == me) continue;
     BitReader rd(in[static_cast<std::size_t>(r)]);

@@ -252,6 +252,7 @@ class DemSystem {
   std::vector<std::uint8_t> owned_;  // 1: integrated here; 0: a ghost of another rank's ball
   std::size_t owned_count_ = 0, global_balls_ = 0;
   std::vector<std::vector<Index>> ghost_send_, ghost_recv_;  // per rank: balls sent, ghosts filled
+  std::vector<Bytes> ghost_out_, ghost_in_;                 // update_ghosts()'s messages
   std::vector<Index> list_gid_;  // global numbers of the balls when the neighbour list was built
   // Pair histories that came with migrating balls, by global pair key, for the next rebuild.
   std::unordered_map<std::uint64_t, std::pair<ContactHistory, std::uint8_t>> arrived_history_;

@@ -56,7 +56,7 @@ class MpiComm final : public Comm {
           "MPI_Allreduce");
     return value;
   }
-  std::vector<Bytes> exchange(const std::vector<Bytes>& to) const override {
+  void exchange(const std::vector<Bytes>& to, std::vector<Bytes>& from) const override {
     const auto p = static_cast<std::size_t>(size_);
     if (to.size() != p)
       throw Error(fmt::format("MPI exchange: {} buffers for {} ranks", to.size(), p));
@@ -67,7 +67,8 @@ class MpiComm final : public Comm {
       send_at[r] = as_count(total);
       total += static_cast<std::size_t>(send_count[r]);
     }
-    Bytes send(total);
+    Bytes& send = send_;  // kept between calls: no allocation (and page faults) per step
+    send.resize(total);
     for (std::size_t r = 0; r < p; ++r)
       if (send_count[r] > 0) std::copy(to[r].begin(), to[r].end(), send.begin() + send_at[r]);
     check(
@@ -78,11 +79,12 @@ class MpiComm final : public Comm {
       recv_at[r] = as_count(recv_total);
       recv_total += static_cast<std::size_t>(recv_count[r]);
     }
-    Bytes recv(recv_total);
+    Bytes& recv = recv_;
+    recv.resize(recv_total);
     check(MPI_Alltoallv(send.data(), send_count.data(), send_at.data(), MPI_BYTE, recv.data(),
                         recv_count.data(), recv_at.data(), MPI_BYTE, MPI_COMM_WORLD),
           "MPI_Alltoallv");
-    std::vector<Bytes> from(p);
+    from.resize(p);
     for (std::size_t r = 0; r < p; ++r) {
       if (r == static_cast<std::size_t>(rank_)) {
         from[r] = to[r];
@@ -90,7 +92,6 @@ class MpiComm final : public Comm {
       }
       from[r].assign(recv.begin() + recv_at[r], recv.begin() + recv_at[r] + recv_count[r]);
     }
-    return from;
   }
   std::vector<Bytes> gather(const Bytes& mine, int root) const override {
     const int count = as_count(mine.size());
@@ -118,6 +119,7 @@ class MpiComm final : public Comm {
 
  private:
   int rank_ = 0, size_ = 1;
+  mutable Bytes send_, recv_;  // exchange()'s staging buffers
 };
 
 }  // namespace

@@ -1,0 +1,33 @@
+// The DEM over slabs on in-process ranks (threads meeting at a barrier, tests/support/
+// thread_comm.hpp): the test of tests/mpi without MPI, so that it also runs under the
+// sanitizers. Two and three ranks must give one rank's trajectories bit for bit.
+#include <gtest/gtest.h>
+
+#include "../../support/thread_comm.hpp"
+#include "../../support/tumbling_box.hpp"
+#include "millsim/core/parallel.hpp"
+
+namespace {
+
+using millsim::test::TumblingBox;
+
+void check_ranks(int ranks) {
+  millsim::set_thread_count(1);
+  millsim::dem::DemSystem serial = TumblingBox::system();
+  const auto reference = millsim::test::run_tumbling(
+      serial, false, millsim::Slabs::uniform(0.0, TumblingBox::kLength_m, ranks));
+  millsim::test::ThreadRanks world(ranks);
+  world.run([&](const millsim::Comm& comm) {
+    millsim::set_thread_count(1);  // one OpenMP thread per in-process rank
+    millsim::test::expect_one_rank_trajectories(comm, serial, reference);
+  });
+}
+
+TEST(DistributedDem, TwoInProcessRanksGiveOneRanksTrajectories) {
+  check_ranks(2);
+}
+TEST(DistributedDem, ThreeInProcessRanksGiveOneRanksTrajectories) {
+  check_ranks(3);
+}
+
+}  // namespace
