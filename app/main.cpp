@@ -363,7 +363,21 @@ int millsim_main(int argc, char** argv) {
       if (!out_dir.empty())
         throw millsim::InputError("--out", out_dir,
                                   "no --out with --resume (the run continues in its own folder)");
-      checkpoint = millsim::sim::read_latest_checkpoint(resume_dir);
+      // Over ranks each reads its own; their steps must agree (a crash while they were writing
+      // leaves the latest ones of different steps: then all take their previous ones).
+      const millsim::Comm& comm = millsim::parallel::world();
+      checkpoint = millsim::sim::read_latest_checkpoint(resume_dir, comm.rank());
+      const auto agree = [&] {
+        const auto step = static_cast<double>(checkpoint->run.step);
+        return comm.min(step) == comm.max(step);
+      };
+      if (!agree()) {
+        checkpoint = millsim::sim::read_latest_checkpoint(resume_dir, comm.rank(), true);
+        if (!agree())
+          throw millsim::Error("cannot resume " + resume_dir +
+                               ": the ranks' checkpoints, latest and previous, are of different "
+                               "steps");
+      }
       if (checkpoint->millsim_version != MILLSIM_VERSION)
         std::cerr << "millsim: warning: the checkpoint was written by millsim "
                   << checkpoint->millsim_version << ", this is " << MILLSIM_VERSION

@@ -11,7 +11,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 command -v mpirun >/dev/null || fail "mpirun not found (bash scripts/setup.sh installs openmpi-bin)"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 mpi() { mpirun -np 2 --oversubscribe -x OMP_NUM_THREADS "$bin" "$@"; }
-short=(--quiet --end-time 0.35 --set charge.filling_fraction=0.05 --set contact.dt_fraction=0.1
+short=(--quiet --set charge.filling_fraction=0.05 --set contact.dt_fraction=0.1
        --set drive.start_time_s=0.1 --set drive.ramp_time_s=0.05 --set analysis.settling_time_s=0.2
        --set output.vtk_interval_s=0.1)
 case="$src/cases/sala/dry.toml"
@@ -21,9 +21,9 @@ grep -q "decomposition       2 ranks, slabs along the axis cut at z = 0.225 m" "
   fail "info: no decomposition line: $(cat "$tmp/info")"
 grep -q "load balance        balls per rank 717 / 650" "$tmp/info" || fail "info: load balance"
 
-"$bin" run "$case" --out "$tmp/one" "${short[@]}" > /dev/null 2> "$tmp/one.err" ||
+"$bin" run "$case" --out "$tmp/one" --end-time 0.35 "${short[@]}" > /dev/null 2> "$tmp/one.err" ||
   fail "1 rank: $(cat "$tmp/one.err")"
-mpi run "$case" --out "$tmp/two" "${short[@]}" > "$tmp/two.out" 2> "$tmp/two.err" ||
+mpi run "$case" --out "$tmp/two" --end-time 0.35 "${short[@]}" > "$tmp/two.out" 2> "$tmp/two.err" ||
   fail "2 ranks: $(cat "$tmp/two.err")"
 [[ $(grep -c '"torque_mean_Nm"' "$tmp/two.out") -eq 1 ]] ||
   fail "2 ranks: the summary was printed by more than rank 0"
@@ -63,6 +63,61 @@ assert balls
 for f in balls:
     head = open(os.path.join(two, f), "rb").read(4000).decode("latin-1")
     assert 'NumberOfPoints="228"' in head, f
+PY
+
+# Checkpoints over ranks: each rank writes its own; a run stopped at 0.25 s and resumed on 2 ranks
+# to 0.35 s gives the uninterrupted run's results exactly; resuming on 1 rank is refused.
+mpi run "$case" --out "$tmp/part" --end-time 0.25 "${short[@]}" > /dev/null 2> "$tmp/part.err" ||
+  fail "2 ranks to 0.25 s: $(cat "$tmp/part.err")"
+[[ -s "$tmp/part/checkpoint.bin" && -s "$tmp/part/checkpoint.rank1.bin" ]] ||
+  fail "2 ranks: no checkpoint of each rank: $(ls "$tmp/part")"
+"$bin" run --resume "$tmp/part" --end-time 0.35 --quiet > /dev/null 2> "$tmp/one-resume.err"
+code=$?
+[[ $code -ne 0 ]] || fail "a 2-rank checkpoint resumed on 1 rank"
+grep -q "resume on the same number of ranks" "$tmp/one-resume.err" ||
+  fail "resume on 1 rank: message: $(cat "$tmp/one-resume.err")"
+mpi run --resume "$tmp/part" --end-time 0.35 --quiet > /dev/null 2> "$tmp/resume.err" ||
+  fail "resume on 2 ranks: $(cat "$tmp/resume.err")"
+/usr/bin/python3 - "$tmp/two" "$tmp/part" <<'PY' || fail "the resumed 2-rank run differs from the uninterrupted one"
+import json, os, sys
+a = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+b = json.load(open(os.path.join(sys.argv[2], "summary.json")))
+assert b["completed"] is True and b["restarts"] == 1, (b["completed"], b["restarts"])
+for k in ["torque_mean_Nm", "torque_std_Nm", "power_net_W", "energy_balance_error", "steps",
+          "toe_angle_deg", "shoulder_angle_deg", "neighbour_rebuilds", "rank_balls"]:
+    assert a[k] == b[k], (k, a[k], b[k])
+ta = open(os.path.join(sys.argv[1], "torque.csv")).read()
+tb = open(os.path.join(sys.argv[2], "torque.csv")).read()
+assert ta == tb, "torque.csv differs"
+PY
+
+# Interrupted through mpirun (SIGTERM reaches every rank; they stop at the same step, each writes
+# its checkpoint), then resumed: again the uninterrupted run's results exactly. (mpirun itself
+# exits with 1 for a job whose ranks stopped on a signal; each rank exits with 130.)
+# (Run towards 0.6 s, stopped after 2.5 s of wall time, about 0.15 s simulated, once the ranks
+# handle signals; resumed to the reference's 0.35 s.)
+mpirun -np 2 --oversubscribe -x OMP_NUM_THREADS "$bin" run "$case" --out "$tmp/int" --end-time 0.6 \
+  "${short[@]}" > /dev/null 2> "$tmp/int.err" &
+pid=$!  # mpirun itself (not a subshell), which passes the signal on to the ranks
+sleep 2.5
+kill -TERM $pid
+wait $pid
+grep -q '"completed": false' "$tmp/int/summary.json" ||
+  fail "interrupted on 2 ranks: not marked incomplete: $(cat "$tmp/int.err")"
+[[ $(grep -c "millsim: interrupted" "$tmp/int.err") -eq 2 ]] ||
+  fail "interrupted on 2 ranks: not both ranks stopped cleanly: $(cat "$tmp/int.err")"
+mpi run --resume "$tmp/int" --end-time 0.35 --quiet > /dev/null 2> "$tmp/int-resume.err" ||
+  fail "resume after the interruption: $(cat "$tmp/int-resume.err")"
+/usr/bin/python3 - "$tmp/two" "$tmp/int" <<'PY' || fail "the interrupted 2-rank run differs from the uninterrupted one"
+import json, os, sys
+a = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+b = json.load(open(os.path.join(sys.argv[2], "summary.json")))
+assert b["completed"] is True and b["restarts"] == 1, (b["completed"], b["restarts"])
+for k in ["torque_mean_Nm", "torque_std_Nm", "power_net_W", "steps", "toe_angle_deg",
+          "shoulder_angle_deg", "neighbour_rebuilds", "rank_balls"]:
+    assert a[k] == b[k], (k, a[k], b[k])
+assert open(os.path.join(sys.argv[1], "torque.csv")).read() == \
+       open(os.path.join(sys.argv[2], "torque.csv")).read(), "torque.csv differs"
 PY
 
 # Not spread yet: refused with the key and what to do, exit code 2, and nothing written.

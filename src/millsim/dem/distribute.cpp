@@ -57,6 +57,8 @@ void DemSystem::distribute(const Comm& comm, Slabs slabs) {
   slabs_ = std::move(slabs);
   // Every rank holds the whole charge here, so max_radius_m_ is the global largest radius.
   halo_m_ = halo_m();
+  charge_radius_m_ = balls_.radius_m;
+  charge_mass_kg_ = balls_.mass_kg;
   list_gid_.clear();
   // Each rank keeps the balls of its slab; the others are dropped here, and come back as ghosts.
   for (std::size_t b = 0; b < balls_.size(); ++b)

@@ -716,20 +716,58 @@ DemState DemSystem::state() const {
   s.dissipated_tangential = dissipated_tangential_;
   s.dissipated_rolling = dissipated_rolling_;
   s.overlap_ratio = overlap_ratio_;
+  if (comm_) {
+    s.ranks = comm_->size();
+    s.slab_cuts_m = slabs_.cuts_m();
+    s.gid = gid_;
+    s.owned = owned_;
+    s.ghost_send = ghost_send_;
+    s.ghost_recv = ghost_recv_;
+    s.list_gid = list_gid_;
+    s.global_balls = global_balls_;
+  }
   return s;
 }
 
 void DemSystem::restore(DemState s) {
-  const std::size_t n = balls_.size();
   const std::size_t n_surf = walls_.size();
   auto mismatch = [](const std::string& what) {
     throw Error("the checkpoint does not belong to this scenario: " + what);
   };
-  if (s.balls.size() != n)
-    mismatch(fmt::format("it holds {} balls, the scenario builds {}", s.balls.size(), n));
-  for (std::size_t b = 0; b < n; ++b)
-    if (s.balls.radius_m[b] != balls_.radius_m[b] || s.balls.mass_kg[b] != balls_.mass_kg[b])
-      mismatch(fmt::format("ball {} has another radius or mass", b));
+  const int ranks = comm_ ? comm_->size() : 1;
+  if (s.ranks != ranks)
+    mismatch(
+        fmt::format("it was written by a run over {} ranks, this one has {} (resume on the "
+                    "same number of ranks)",
+                    s.ranks, ranks));
+  // One rank holds every ball; over ranks a rank holds its own and its ghosts, by global number.
+  const std::size_t n = comm_ ? s.balls.size() : balls_.size();
+  if (comm_) {
+    if (s.slab_cuts_m != slabs_.cuts_m()) mismatch("its slabs are cut elsewhere");
+    if (s.gid.size() != n || s.owned.size() != n || s.balls.radius_m.size() != n ||
+        s.balls.mass_kg.size() != n || s.ghost_send.size() != static_cast<std::size_t>(ranks) ||
+        s.ghost_recv.size() != static_cast<std::size_t>(ranks) ||
+        s.global_balls != charge_radius_m_.size())
+      mismatch("its rank state does not match its balls or the charge");
+    for (std::size_t b = 0; b < n; ++b) {
+      if (s.gid[b] < 0 || static_cast<std::size_t>(s.gid[b]) >= charge_radius_m_.size() ||
+          (b > 0 && s.gid[b] <= s.gid[b - 1]))
+        mismatch("its global ball numbers are out of range or order");
+      const auto g = static_cast<std::size_t>(s.gid[b]);
+      if (s.balls.radius_m[b] != charge_radius_m_[g] || s.balls.mass_kg[b] != charge_mass_kg_[g])
+        mismatch(fmt::format("ball {} has another radius or mass", g));
+    }
+    for (const auto* lists : {&s.ghost_send, &s.ghost_recv})
+      for (const auto& list : *lists)
+        for (Index b : list)
+          if (b < 0 || static_cast<std::size_t>(b) >= n) mismatch("a ghost list names no ball");
+  } else {
+    if (s.balls.size() != n)
+      mismatch(fmt::format("it holds {} balls, the scenario builds {}", s.balls.size(), n));
+    for (std::size_t b = 0; b < n; ++b)
+      if (s.balls.radius_m[b] != balls_.radius_m[b] || s.balls.mass_kg[b] != balls_.mass_kg[b])
+        mismatch(fmt::format("ball {} has another radius or mass", b));
+  }
   const std::size_t pairs = s.partner.size();
   const bool sizes_ok =
       s.balls.velocity_m_s.size() == n && s.balls.omega_rad_s.size() == n &&
@@ -761,6 +799,22 @@ void DemSystem::restore(DemState s) {
     }
   }
 
+  if (comm_) {
+    gid_ = std::move(s.gid);
+    owned_ = std::move(s.owned);
+    owned_count_ = static_cast<std::size_t>(std::count(owned_.begin(), owned_.end(), 1));
+    global_balls_ = static_cast<std::size_t>(s.global_balls);
+    ghost_send_ = std::move(s.ghost_send);
+    ghost_recv_ = std::move(s.ghost_recv);
+    list_gid_ = std::move(s.list_gid);
+    arrived_history_.clear();
+    resize_per_ball(n);
+    for (int buf = 0; buf < 2; ++buf) {
+      wall_slots_[buf].resize(n);
+      wall_slot_count_[buf].assign(n, 0);
+    }
+    unsound_.assign(n, 0);
+  }
   balls_ = std::move(s.balls);
   set_wall_motion(s.wall_angle_rad, s.wall_omega_rad_s);
   steps_ = s.steps;

@@ -95,6 +95,17 @@ struct DemState {
   std::vector<WallLoad> wall_loads;
   std::vector<double> dissipated_normal, dissipated_tangential, dissipated_rolling;
   std::vector<double> overlap_ratio;
+  // Over ranks (DemSystem::distribute): the slabs, the global number and ownership of every ball
+  // held here (balls, and every per-ball array above, hold this rank's own balls and ghosts), the
+  // ghosts' traffic and the numbers of the balls the neighbour list was built on. One rank: ranks
+  // is 1 and the rest is empty.
+  int ranks = 1;
+  std::vector<double> slab_cuts_m;
+  std::vector<Index> gid;
+  std::vector<std::uint8_t> owned;
+  std::vector<std::vector<Index>> ghost_send, ghost_recv;
+  std::vector<Index> list_gid;
+  std::uint64_t global_balls = 0;
 };
 
 class DemSystem {
@@ -247,12 +258,14 @@ class DemSystem {
   // Distribution over ranks (none: comm_ is null, every ball is owned, global id = index).
   const Comm* comm_ = nullptr;
   Slabs slabs_;
-  double halo_m_ = 0.0;              // a ghost is sent to every rank whose slab is nearer than this
+  double halo_m_ = 0.0;  // a ghost is sent to every rank whose slab is nearer than this
+  // The whole charge's radii and masses, by global number (checks a restored rank's state).
+  std::vector<double> charge_radius_m_, charge_mass_kg_;
   std::vector<Index> gid_;           // global number of each ball held here (ascending)
   std::vector<std::uint8_t> owned_;  // 1: integrated here; 0: a ghost of another rank's ball
   std::size_t owned_count_ = 0, global_balls_ = 0;
   std::vector<std::vector<Index>> ghost_send_, ghost_recv_;  // per rank: balls sent, ghosts filled
-  std::vector<Bytes> ghost_out_, ghost_in_;                 // update_ghosts()'s messages
+  std::vector<Bytes> ghost_out_, ghost_in_;                  // update_ghosts()'s messages
   std::vector<Index> list_gid_;  // global numbers of the balls when the neighbour list was built
   // Pair histories that came with migrating balls, by global pair key, for the next rebuild.
   std::unordered_map<std::uint64_t, std::pair<ContactHistory, std::uint8_t>> arrived_history_;

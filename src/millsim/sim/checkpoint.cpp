@@ -189,6 +189,14 @@ void members(A& a, S& s) {
   a.field("dissipated_tangential", s.dissipated_tangential);
   a.field("dissipated_rolling", s.dissipated_rolling);
   a.field("overlap_ratio", s.overlap_ratio);
+  a.field("ranks", s.ranks);
+  a.field("slab_cuts_m", s.slab_cuts_m);
+  a.field("gid", s.gid);
+  a.field("owned", s.owned);
+  a.field("ghost_send", s.ghost_send);
+  a.field("ghost_recv", s.ghost_recv);
+  a.field("list_gid", s.list_gid);
+  a.field("global_balls", s.global_balls);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, analysis::TorqueSample>
@@ -417,12 +425,17 @@ void members(A& a, S& c) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& checkpoint) {
+std::string checkpoint_file_name(int rank, bool previous) {
+  if (rank == 0) return previous ? kPreviousCheckpointFile : kCheckpointFile;
+  return fmt::format("checkpoint.rank{}{}.bin", rank, previous ? ".prev" : "");
+}
+
+void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& checkpoint, int rank) {
   io::ByteWriter bytes;
   Writer writer(bytes);
   writer.field("checkpoint", checkpoint);
-  const std::filesystem::path latest = dir / kCheckpointFile;
-  const std::filesystem::path previous = dir / kPreviousCheckpointFile;
+  const std::filesystem::path latest = dir / checkpoint_file_name(rank);
+  const std::filesystem::path previous = dir / checkpoint_file_name(rank, true);
   // Keep the current latest as the previous one (a hard link: checkpoint.bin never disappears).
   std::error_code ec;
   if (std::filesystem::exists(latest, ec)) {
@@ -443,14 +456,16 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   return c;
 }
 
-Checkpoint read_latest_checkpoint(const std::filesystem::path& dir) {
-  const std::filesystem::path latest = dir / kCheckpointFile;
-  const std::filesystem::path previous = dir / kPreviousCheckpointFile;
-  std::string why;
-  try {
-    return read_checkpoint(latest);
-  } catch (const Error& e) {
-    why = e.what();
+Checkpoint read_latest_checkpoint(const std::filesystem::path& dir, int rank, bool previous_only) {
+  const std::filesystem::path latest = dir / checkpoint_file_name(rank);
+  const std::filesystem::path previous = dir / checkpoint_file_name(rank, true);
+  std::string why = "the ranks' latest checkpoints are of different steps";
+  if (!previous_only) {
+    try {
+      return read_checkpoint(latest);
+    } catch (const Error& e) {
+      why = e.what();
+    }
   }
   if (!std::filesystem::exists(previous))
     throw Error(fmt::format("cannot resume from {}: {}", dir.string(), why));

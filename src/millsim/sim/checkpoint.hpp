@@ -32,7 +32,7 @@ namespace millsim::sim {
 // 6: the wet mill (the pulp's work on the balls), the pulp's probe and torque averages.
 // 7: the wet mill on the FE structure (the pulp's work on the structure).
 // 8: the pulp's fluid pairs listed once (half list).
-inline constexpr std::uint32_t kCheckpointFormatVersion = 8;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 9;  // 9: DEM state over ranks
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 
@@ -65,8 +65,8 @@ struct RunState {
   double structure_torque_integral_Nms = 0.0, contact_torque_integral_Nms = 0.0;
   double coupled_torque_window_s = 0.0;
   std::vector<double> probe_deflection_max_m;  // per probe, in the averaging window
-  double pulp_potential0_J = 0.0;    // the pulp's potential energy at the start
-  double pulp_pressure_max_Pa = 0.0;  // largest particle pressure at the probe times
+  double pulp_potential0_J = 0.0;              // the pulp's potential energy at the start
+  double pulp_pressure_max_Pa = 0.0;           // largest particle pressure at the probe times
   // The averaging window's pulp probes (sums per probe) and the pulp's torque on the mill.
   std::vector<double> pulp_probe_sum_Pa;
   long long pulp_probe_samples = 0;
@@ -96,14 +96,23 @@ struct Checkpoint {
   int shape_snapshots = 0;
 };
 
-// Writes dir/checkpoint.bin crash-safely, keeping the former one as checkpoint.prev.bin.
-void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& checkpoint);
+// The checkpoint files of a rank: checkpoint.bin and checkpoint.prev.bin for rank 0 (and a run on
+// one rank), checkpoint.rank<r>.bin and checkpoint.rank<r>.prev.bin for rank r of a run over
+// several (each rank writes its own state, all in the run folder).
+std::string checkpoint_file_name(int rank, bool previous = false);
+
+// Writes dir/checkpoint.bin crash-safely, keeping the former one as checkpoint.prev.bin (rank r:
+// the rank's files).
+void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& checkpoint, int rank = 0);
 // Reads one checkpoint file; throws millsim::Error saying what is wrong with it.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
 // The latest readable checkpoint of a run folder: checkpoint.bin, or checkpoint.prev.bin when the
 // former is missing or damaged (a warning names the reason). Throws millsim::Error when neither
 // can be read.
-Checkpoint read_latest_checkpoint(const std::filesystem::path& dir);
+// With previous_only, the previous checkpoint alone (the ranks of a run fall back together when
+// their latest ones are of different steps).
+Checkpoint read_latest_checkpoint(const std::filesystem::path& dir, int rank = 0,
+                                  bool previous_only = false);
 
 // The keys a resumed run may change with --set (none changes the physics of what is already
 // simulated): the end time, the thread count, the progress and checkpoint intervals.

@@ -485,9 +485,6 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   const Comm& comm = *comm_;
   const bool spread = comm.size() > 1;
   const bool root = comm.rank() == 0;
-  if (spread && resume_)
-    throw InputError("--resume", options.out_dir.string(),
-                     "a run on one rank: runs over several ranks write no checkpoints yet");
   const fs::path out =
       root ? options.out_dir : options.out_dir / fmt::format(".rank{}", comm.rank());
   struct ScratchGuard {
@@ -511,8 +508,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   // for this run's.
   fs::remove(out / "summary.json", ec);
   if (!resume_) {
-    fs::remove(out / kCheckpointFile, ec);
-    fs::remove(out / kPreviousCheckpointFile, ec);
+    // Each rank's own, in the run folder (docs/parallel.md).
+    fs::remove(options.out_dir / checkpoint_file_name(comm.rank()), ec);
+    fs::remove(options.out_dir / checkpoint_file_name(comm.rank(), true), ec);
   }
   io::write_file_atomic(out / "scenario.toml",
                         "# Every key of the run's scenario, defaults included (" +
@@ -607,9 +605,11 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       probe_columns.push_back(p.name + "_" + q);
   auto open_csv = [&](const char* name, const std::vector<std::string>& columns,
                       const FileMark& mark) {
-    return resuming ? std::make_unique<io::CsvWriter>(
-                          out / name, columns, io::CsvWriter::Continue{mark.bytes, mark.rows})
-                    : std::make_unique<io::CsvWriter>(out / name, columns);
+    // Over ranks only rank 0's files continue; the others' scratch files start again.
+    return resuming && root
+               ? std::make_unique<io::CsvWriter>(out / name, columns,
+                                                 io::CsvWriter::Continue{mark.bytes, mark.rows})
+               : std::make_unique<io::CsvWriter>(out / name, columns);
   };
   auto torque_csv = open_csv("torque.csv", torque_columns, rs.torque_csv);
   std::unique_ptr<io::CsvWriter> full_csv;
@@ -892,7 +892,6 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   };
   auto last_checkpoint = wall_start;
   auto write_checkpoint_now = [&](double t) {
-    if (spread) return;  // not yet over several ranks (refused at --resume above)
     RunState saved = rs;
     saved.torque_csv = {torque_csv->sync(), torque_csv->rows_written()};
     if (full_csv) saved.torque_full_csv = {full_csv->sync(), full_csv->rows_written()};
@@ -926,7 +925,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     c.torque = meter.state();
     c.shape_occupancy = shape.occupancy();
     c.shape_snapshots = shape.snapshots();
-    write_checkpoint(out, c);
+    // Over ranks each writes its own state into the run folder (rank 0's is checkpoint.bin).
+    write_checkpoint(options.out_dir, c, comm.rank());
     last_checkpoint = std::chrono::steady_clock::now();
   };
 
@@ -1103,10 +1103,13 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       rs.next_checkpoint_s += s.checkpoint.interval_s;
       checkpoint_due = true;
     }
-    if (s.checkpoint.wall_interval_s > 0.0 &&
-        std::chrono::duration<double>(now - last_checkpoint).count() >=
-            s.checkpoint.wall_interval_s)
-      checkpoint_due = true;
+    if (s.checkpoint.wall_interval_s > 0.0) {
+      bool wall_due = std::chrono::duration<double>(now - last_checkpoint).count() >=
+                      s.checkpoint.wall_interval_s;
+      // Each rank has its own clock: over ranks they agree every 16 steps.
+      if (spread) wall_due = rs.step % 16 == 0 && comm.any(wall_due);
+      if (wall_due) checkpoint_due = true;
+    }
     if (checkpoint_due && rs.step < total_steps) write_checkpoint_now(t);
     if (options.progress) {
       const double since = std::chrono::duration<double>(now - last_progress).count();
