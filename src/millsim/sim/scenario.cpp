@@ -327,7 +327,9 @@ Scenario build_scenario(const config::Config& c) {
                       : analysis::SamplingMode::interval_mean;
   s.charge_shape_interval_s = c.real("analysis.charge_shape_interval_s");
   const double drive_full = dr.start_time_s + dr.ramp_time_s;
-  if (s.torque.settling_time_s < drive_full)
+  // Far below any time step: the sum's round-off (0.4 + 0.2 > 0.6) is not a shortfall.
+  constexpr double kTimeTolerance_s = 1e-9;
+  if (s.torque.settling_time_s < drive_full - kTimeTolerance_s)
     throw InputError("analysis.settling_time_s", num(s.torque.settling_time_s),
                      fmt::format("at least drive.start_time_s + drive.ramp_time_s = {} s (the "
                                  "mill must be at full speed before averaging starts)",

@@ -105,6 +105,16 @@ TEST(Scenario, InconsistentCombinationsAreErrors) {
   expect_input_error("[charge]\ndiameter_m = 0.5\n", {"charge.diameter_m", "0.5"});
 }
 
+TEST(Scenario, SettlingAtTheEndOfTheRampIsAccepted) {
+  // 0.4 + 0.2 is 0.6000000000000001 in binary: the round-off of the sum is no shortfall.
+  EXPECT_NO_THROW(millsim::sim::build_scenario(parse_config(
+      "[drive]\nstart_time_s = 0.4\nramp_time_s = 0.2\n[analysis]\nsettling_time_s = 0.6\n",
+      "case.toml", {})));
+  expect_input_error(
+      "[drive]\nstart_time_s = 0.4\nramp_time_s = 0.2\n[analysis]\nsettling_time_s = 0.5999\n",
+      {"analysis.settling_time_s", "ramp"});
+}
+
 TEST(Scenario, SpeedFromFractionOfCritical) {
   const auto s = millsim::sim::build_scenario(parse_config("", "case.toml", {}));
   // Reference experiment: N_c = 42.3/sqrt(D) = 77.2 rpm for D = 0.3 m; 75 % by default.
