@@ -280,6 +280,13 @@ int millsim_main(int argc, char** argv) {
   }
 
   try {
+    // Only a run (and its info) is spread over ranks; every other command would have its ranks
+    // write the same files at once.
+    if (millsim::parallel::world().size() > 1 && !*run && !*info)
+      throw millsim::InputError(
+          "mpirun", fmt::format("{} ranks", millsim::parallel::world().size()),
+          "one rank for this command: only `millsim run` and `millsim info` run over ranks "
+          "(docs/parallel.md)");
     if (*keys) {
       std::cout << (verification_keys ? millsim::config::verification_schema()
                                       : millsim::config::scenario_schema())

@@ -127,4 +127,10 @@ code=$?
 grep -q "pulp.enabled = true: expected a scenario without pulp and FE structure on 2 ranks" "$tmp/wet.err" ||
   fail "wet mill on 2 ranks: message: $(cat "$tmp/wet.err")"
 [[ -e "$tmp/wet/summary.json" ]] && fail "wet mill on 2 ranks: wrote a summary"
+# Commands that are not spread are refused, not run twice into the same files.
+mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"
+code=$?
+[[ $code -eq 2 ]] || fail "verify on 2 ranks: exit code $code, expected 2"
+grep -q "mpirun = 2 ranks: expected one rank for this command" "$tmp/verify.err" ||
+  fail "verify on 2 ranks: message: $(cat "$tmp/verify.err")"
 echo "2 ranks: the dry mill equals 1 rank to round-off, balls conserved, one set of files"
