@@ -439,8 +439,9 @@ void DemSystem::compute_forces(bool final_kick) {
       if (wall_slots_[wall_buffer_][b][c].impact_J > 0.0)
         wall_impacts_J_.push_back(wall_slots_[wall_buffer_][b][c].impact_J);
   if (comm_) {
-    std::vector<double> sums = {torque, power, static_cast<double>(wall_contacts),
-                                static_cast<double>(pair_contacts)};
+    std::vector<double>& sums = reduce_buffer_;  // kept: no allocation per step
+    sums.assign(
+        {torque, power, static_cast<double>(wall_contacts), static_cast<double>(pair_contacts)});
     for (const auto& load : wall_loads_) {
       sums.push_back(load.torque_z_Nm);
       for (int a = 0; a < 3; ++a) sums.push_back(load.force_N[a]);

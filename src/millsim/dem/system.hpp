@@ -266,6 +266,7 @@ class DemSystem {
   std::size_t owned_count_ = 0, global_balls_ = 0;
   std::vector<std::vector<Index>> ghost_send_, ghost_recv_;  // per rank: balls sent, ghosts filled
   std::vector<Bytes> ghost_out_, ghost_in_;                  // update_ghosts()'s messages
+  std::vector<double> reduce_buffer_;                        // compute_forces()'s sums over ranks
   std::vector<Index> list_gid_;  // global numbers of the balls when the neighbour list was built
   // Pair histories that came with migrating balls, by global pair key, for the next rebuild.
   std::unordered_map<std::uint64_t, std::pair<ContactHistory, std::uint8_t>> arrived_history_;
