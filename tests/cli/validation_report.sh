@@ -120,15 +120,25 @@ done
 c="$tmp/cache_from/dry-speed/cases/000-fraction_of_critical=0.5"
 mkdir -p "$c"
 cp "$tmp/in_band/dry-speed/study.csv" "$tmp/cache_from/dry-speed/"
-echo '{}' >"$c/summary.json"; echo 'x' >"$c/checkpoint.bin"; echo 'x' >"$c/torque.csv"
+echo '{"completed": true}' >"$c/summary.json"; echo 'x' >"$c/checkpoint.bin"; echo 'x' >"$c/torque.csv"
+echo '{"id": "000"}' >"$c/case.json"
 cp "$tmp/in_band/dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv" "$c/"
+u="$tmp/cache_from/dry-speed/cases/001-fraction_of_critical=0.6"  # cut short: not restored
+mkdir -p "$u" && echo '{"completed": false}' >"$u/summary.json" && echo '{}' >"$u/case.json"
 mkdir -p "$tmp/cache/dry-speed/cases/stale"
 bash "$src/scripts/cache_studies.sh" "$tmp/cache_from" "$tmp/cache" >"$tmp/cache.log" 2>&1 ||
   fail "cache_studies.sh failed: $(cat "$tmp/cache.log")"
 got=$(cd "$tmp/cache" && find . -type f | sort | tr '\n' ' ')
-want="./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv ./dry-speed/study.csv "
+want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv ./dry-speed/cases/001-fraction_of_critical=0.6/case.json ./dry-speed/cases/001-fraction_of_critical=0.6/summary.json ./dry-speed/study.csv "
 [[ $got == "$want" ]] || fail "cache holds '$got', expected '$want'"
 [[ ! -e $tmp/cache/dry-speed/cases/stale ]] || fail "the old cache was not replaced"
+# --restore: the completed case goes back (for the sweep to skip it), the unfinished one does not.
+bash "$src/scripts/cache_studies.sh" --restore "$tmp/restored" "$tmp/cache" >"$tmp/cache.log" 2>&1 ||
+  fail "cache_studies.sh --restore failed: $(cat "$tmp/cache.log")"
+got=$(cd "$tmp/restored" && find . -type f | sort | tr '\n' ' ')
+want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv "
+[[ $got == "$want" ]] || fail "restored '$got', expected '$want'"
+grep -q "1 completed case(s) restored" "$tmp/cache.log" || fail "no count: $(cat "$tmp/cache.log")"
 bash "$src/scripts/cache_studies.sh" "$tmp/none" "$tmp/cache" >"$tmp/cache.log" 2>&1 &&
   fail "cache_studies.sh accepted a missing folder"
 grep -q "no folder $tmp/none" "$tmp/cache.log" || fail "no clear error: $(cat "$tmp/cache.log")"
