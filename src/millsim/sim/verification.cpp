@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -12,6 +13,7 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/core/slabs.hpp"
 #include "millsim/geometry/box.hpp"
 #include "millsim/geometry/mill_geometry.hpp"
 #include "millsim/sph/lattice.hpp"
@@ -405,11 +407,20 @@ struct DamBreakResult {
   int cells_per_a = 0;
   double dt_s = 0.0;
   long steps = 0;
+  int ranks = 1;
 };
 
+// The front over ranks: of the fluid gathered on rank 0, known to every rank.
+double front_x(const sph::SphSystem& sys, const Comm* comm, double dp) {
+  if (!sys.distributed()) return front_x(sys.fluid(), dp);
+  const sph::Fluid all = sys.gather_fluid(0);
+  return comm->max(comm->rank() == 0 ? front_x(all, dp) : -std::numeric_limits<double>::infinity());
+}
+
 // Column a × 2a (× the channel width in 3-D) against the back wall of a tank 5a long and 2.2a
-// high; the front meets the far wall after T ≈ 4, past the compared range.
-DamBreakResult run_dam_break(int dimension, int cells_per_a) {
+// high; the front meets the far wall after T ≈ 4, past the compared range. Over the ranks of
+// `comm`, in slabs of equal length along the tank (x), which the front crosses.
+DamBreakResult run_dam_break(int dimension, int cells_per_a, const Comm* comm) {
   const double a = 0.05715;  // 2.25 in, the smaller of Martin & Moyce's columns
   const double dp = a / cells_per_a;
   const double g = kStandardGravity_m_s2;
@@ -438,6 +449,8 @@ DamBreakResult run_dam_break(int dimension, int cells_per_a) {
       sph::points_in_box(lattice.fluid_points_m, Vec3(0.0, 0.0, -1.0), Vec3(a, 2.0 * a, 1.0));
   sph::SphSystem sys(sph::fluid_at_rest(column, lattice.cell_volume, st.eos, st.gravity_m_s2, dp),
                      lattice.walls, {&tank}, st);
+  if (comm && comm->size() > 1)
+    sys.distribute(*comm, Slabs::uniform(lo[0], hi[0], comm->size()), /*axis=*/0);
   sys.initialise();
   const double mass0 = sys.total_mass_kg();
 
@@ -447,18 +460,24 @@ DamBreakResult run_dam_break(int dimension, int cells_per_a) {
   const long every = std::max(1L, std::lround(0.02 / t_scale / dt));  // a sample per ΔT = 0.02
   DamBreakResult r;
   r.T.push_back(0.0);
-  r.Z.push_back(front_x(sys.fluid(), dp) / a);
+  r.Z.push_back(front_x(sys, comm, dp) / a);
   for (long s = 1; s <= steps; ++s) {
     sys.step(dt);
     if (s % every == 0 || s == steps) {
       r.T.push_back(static_cast<double>(s) * dt * t_scale);
-      r.Z.push_back(front_x(sys.fluid(), dp) / a);
+      r.Z.push_back(front_x(sys, comm, dp) / a);
     }
   }
   r.mass_change = sys.total_mass_kg() / mass0 - 1.0;
-  for (const Vec3& p : sys.fluid().position_m)
-    if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) ++r.outside;
-  r.particles = sys.fluid().size();
+  long long outside = 0;
+  for (std::size_t k = 0; k < sys.fluid().size(); ++k) {
+    const Vec3& p = sys.fluid().position_m[k];
+    if (sys.is_owned(k) && ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()))
+      ++outside;
+  }
+  r.outside = static_cast<std::size_t>(sys.distributed() ? comm->sum(outside) : outside);
+  r.particles = sys.global_particles();
+  r.ranks = sys.distributed() ? comm->size() : 1;
   r.cells_per_a = cells_per_a;
   r.dt_s = dt;
   r.steps = steps;
@@ -821,12 +840,13 @@ Report poiseuille(int refine) {
   return rep;
 }
 
-Report dam_break(int dimension, int refine) {
+Report dam_break(int dimension, int refine, const Comm* comm) {
   using namespace dam_break_case;
-  const DamBreakResult r = run_dam_break(dimension, (dimension == 2 ? 20 : 10) * refine);
+  const DamBreakResult r = run_dam_break(dimension, (dimension == 2 ? 20 : 10) * refine, comm);
   Report rep;
-  rep.title = fmt::format("SPH dam break, n^2 = 2, {}, a = {} dp",
-                          dimension == 2 ? "2-D" : "3-D channel a wide", r.cells_per_a);
+  rep.title = fmt::format("SPH dam break, n^2 = 2, {}, a = {} dp{}",
+                          dimension == 2 ? "2-D" : "3-D channel a wide", r.cells_per_a,
+                          r.ranks > 1 ? fmt::format(", {} ranks (slabs along x)", r.ranks) : "");
   rep.reference = "measured surge front Z(T) (Martin & Moyce 1952), T shifted by +0.175";
   rep.lines.push_back(
       fmt::format("{} particles, dt {:.3g} s, {} steps; with the gate shift +{:.3f}:", r.particles,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "millsim/config/config.hpp"
+#include "millsim/core/comm.hpp"
 #include "millsim/sph/kernel.hpp"
 #include "millsim/sph/system.hpp"
 
@@ -44,7 +45,8 @@ Report run(const config::Config& cfg);
 
 Report hydrostatic_tank(sph::KernelType kernel, int refine);
 Report poiseuille(int refine);
-Report dam_break(int dimension, int refine);
+// Over the ranks of comm (null: one rank), in slabs along the tank: the front crosses the cut.
+Report dam_break(int dimension, int refine, const Comm* comm = nullptr);
 Report drum_spin_up(int refine);
 Report conservation(int dimension, int refine);
 

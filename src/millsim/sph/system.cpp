@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
+#include <span>
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
@@ -225,6 +227,7 @@ void SphSystem::keep_fluid_in_front_of_walls(double dt_s) {
   guarded_.assign(nf, 0);
   guard_scratch_.resize(nf);
   parallel_for_balanced(nf, kFluidBlock, [&](std::size_t a) {
+    if (!is_owned(a)) return;  // a ghost: its owner corrects it
     Vec3& x = f.position_m[a];
     // The triangles of the boundary particles within reach, each with the image of x next to it
     // (periodic domains).
@@ -388,6 +391,16 @@ void SphSystem::rebuild_neighbours() {
   permute(fluid_.pressure_Pa);
   permute(fluid_.id);
   permute(shift_);
+  if (comm_) {
+    permute(owned_);
+    // The ghost lists follow their particles to their new places.
+    std::vector<Index> place(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      place[static_cast<std::size_t>(order[k])] = static_cast<Index>(k);
+    for (auto* lists : {&ghost_send_, &ghost_recv_})
+      for (auto& list : *lists)
+        for (Index& a : list) a = place[static_cast<std::size_t>(a)];
+  }
   bins_.build(fluid_.position_m, none);
 
   const std::size_t nf = fluid_.size();
@@ -761,9 +774,11 @@ void SphSystem::forces_with(const K& kernel) {
   // Reaction on the boundary particles: the pair terms of the fluid's gather, summed per wall
   // particle in a fixed order, so action and reaction are equal and opposite to the last bit.
   parallel_for_balanced(wp.size(), kWallBlock, [&](std::size_t w) {
+    // Over ranks, of the fluid owned here only (the ghosts' owners book theirs).
     Vec3 force = Vec3::Zero();
     for (Index k = wf_start_[w]; k < wf_start_[w + 1]; ++k)
-      force -= f.mass_kg[wf_[k]] * wall_pair_acc_[wf_slot_[k]];
+      if (is_owned(static_cast<std::size_t>(wf_[k])))
+        force -= f.mass_kg[wf_[k]] * wall_pair_acc_[wf_slot_[k]];
     wp.force_N[w] = force;
   });
 }
@@ -799,6 +814,21 @@ void SphSystem::book_loads() {
     loads_[g.surface].torque_z_Nm += g.point_m[0] * g.force_N[1] - g.point_m[1] * g.force_N[0];
     power -= g.force_N.dot(g.wall_velocity_m_s);
   }
+  if (comm_) {
+    // The loads of the whole fluid; the node forces stay this rank's share.
+    std::vector<double>& sums = reduce_buffer_;  // kept: no allocation per step
+    sums.assign({power});
+    for (const SurfaceLoad& load : loads_) {
+      sums.push_back(load.torque_z_Nm);
+      for (int d = 0; d < 3; ++d) sums.push_back(load.force_N[d]);
+    }
+    comm_->sum(sums);
+    power = sums[0];
+    for (std::size_t s = 0; s < loads_.size(); ++s) {
+      loads_[s].torque_z_Nm = sums[1 + 4 * s];
+      loads_[s].force_N = Vec3(sums[2 + 4 * s], sums[3 + 4 * s], sums[4 + 4 * s]);
+    }
+  }
   wall_power_W_ = power;
 }
 
@@ -819,12 +849,21 @@ void SphSystem::step(double dt_s) {
   const double power_before = wall_power_W_;
   update_wall_kinematics(dt_s);
   keep_fluid_in_front_of_walls(dt_s);
-  if (needs_rebuild()) rebuild_neighbours();
+  // Over ranks the ghosts take their owners' positions and velocities (their own drift used
+  // accelerations evaluated without all of their neighbours), and every rank rebuilds at the same
+  // step, the particles that left their slab moving to its owner first.
+  if (comm_) update_ghosts(/*motion=*/true);
+  if (any_rank(needs_rebuild())) {
+    if (comm_) redistribute();
+    rebuild_neighbours();
+  }
   density_rates();
-  parallel_for(nf, [&](std::size_t a) { f.density_kg_m3[a] += dt_s * f.density_rate[a]; });
+  const std::size_t nl = fluid_.size();  // the local fluid, after a migration
+  parallel_for(nl, [&](std::size_t a) { f.density_kg_m3[a] += dt_s * f.density_rate[a]; });
   hold_density_limits();
+  if (comm_) update_ghosts(/*motion=*/false);
   forces();
-  parallel_for(nf, [&](std::size_t a) { f.velocity_m_s[a] += half * f.acceleration_m_s2[a]; });
+  parallel_for(nl, [&](std::size_t a) { f.velocity_m_s[a] += half * f.acceleration_m_s2[a]; });
   wall_work_J_ += half * (power_before + wall_power_W_);
   ++steps_;
   check_state(dt_s);
@@ -865,6 +904,7 @@ void SphSystem::hold_density_limits() {
   Fluid& f = fluid_;
   long long held = 0;
   for (std::size_t a = 0; a < nf; ++a) {
+    if (!is_owned(a)) continue;  // a ghost: its owner holds it
     const double rho = f.density_kg_m3[a];
     if (rho < lo) {
       f.density_kg_m3[a] = lo;
@@ -902,6 +942,7 @@ void SphSystem::check_state(double dt_s) const {
   const double rho0 = settings_.eos.rho0_kg_m3;
   double v2max = 0.0, a2max = 0.0;
   for (std::size_t a = 0; a < nf; ++a) {
+    if (!is_owned(a)) continue;
     const double v2 = f.velocity_m_s[a].squaredNorm(), a2 = f.acceleration_m_s2[a].squaredNorm();
     const double rho = f.density_kg_m3[a];
     if (!std::isfinite(v2) || !std::isfinite(a2) || !std::isfinite(rho) ||
@@ -920,6 +961,10 @@ void SphSystem::check_state(double dt_s) const {
           100.0 * (rho / rho0 - 1.0), rho0, 100.0 * settings_.max_density_variation));
     v2max = std::max(v2max, v2);
     a2max = std::max(a2max, a2);
+  }
+  if (comm_) {
+    v2max = comm_->max(v2max);
+    a2max = comm_->max(a2max);
   }
   const double h = settings_.h_m();
   const double tol = settings_.limit_tolerance;
@@ -941,35 +986,51 @@ void SphSystem::check_state(double dt_s) const {
 }
 
 double SphSystem::total_mass_kg() const {
-  return std::accumulate(fluid_.mass_kg.begin(), fluid_.mass_kg.end(), 0.0);
+  double m = 0.0;
+  for (std::size_t a = 0; a < fluid_.size(); ++a)
+    if (is_owned(a)) m += fluid_.mass_kg[a];
+  return comm_ ? comm_->sum(m) : m;
 }
 
 Vec3 SphSystem::total_momentum() const {
   Vec3 p = Vec3::Zero();
-  for (std::size_t a = 0; a < fluid_.size(); ++a) p += fluid_.mass_kg[a] * fluid_.velocity_m_s[a];
+  for (std::size_t a = 0; a < fluid_.size(); ++a)
+    if (is_owned(a)) p += fluid_.mass_kg[a] * fluid_.velocity_m_s[a];
+  if (comm_) comm_->sum(std::span<double>(p.data(), 3));
   return p;
 }
 
 double SphSystem::max_speed_m_s() const {
   double v2 = 0.0;
-  for (const Vec3& v : fluid_.velocity_m_s) v2 = std::max(v2, v.squaredNorm());
+  for (std::size_t a = 0; a < fluid_.size(); ++a)
+    if (is_owned(a)) v2 = std::max(v2, fluid_.velocity_m_s[a].squaredNorm());
+  if (comm_) v2 = comm_->max(v2);
   return std::sqrt(v2);
 }
 
 double SphSystem::max_pressure_Pa() const {
   double p = 0.0;
-  for (double x : fluid_.pressure_Pa) p = std::max(p, x);
-  return p;
+  for (std::size_t a = 0; a < fluid_.size(); ++a)
+    if (is_owned(a)) p = std::max(p, fluid_.pressure_Pa[a]);
+  return comm_ ? comm_->max(p) : p;
 }
 
 SphEnergy SphSystem::energy() const {
   SphEnergy e;
   const Tait& eos = settings_.eos;
   for (std::size_t a = 0; a < fluid_.size(); ++a) {
+    if (!is_owned(a)) continue;
     const double m = fluid_.mass_kg[a];
     e.kinetic_J += 0.5 * m * fluid_.velocity_m_s[a].squaredNorm();
     e.potential_J -= m * settings_.gravity_m_s2.dot(fluid_.position_m[a]);
     e.internal_J += m * eos.energy_J_kg(fluid_.density_kg_m3[a]);
+  }
+  if (comm_) {
+    std::array<double, 3> sums = {e.kinetic_J, e.potential_J, e.internal_J};
+    comm_->sum(sums);
+    e.kinetic_J = sums[0];
+    e.potential_J = sums[1];
+    e.internal_J = sums[2];
   }
   e.wall_work_J = wall_work_J_;
   e.dissipated_J =
@@ -984,6 +1045,8 @@ std::vector<double> SphSystem::sample_pressure_Pa(const std::vector<Vec3>& point
     const double support2 = kernel.support() * kernel.support();
     for (std::size_t i = 0; i < points_m.size(); ++i) {
       Vec3 p = points_m[i];
+      // Over ranks each point is the owner's of its slab (the fluid near it is held there).
+      if (comm_ && slabs_.owner(p[axis_]) != comm_->rank()) continue;
       if (settings_.dimension == 2) p[2] = 0.0;
       double sum_w = 0.0, sum_p = 0.0;
       bins_.for_each_near(p, [&](Index j) {
@@ -999,10 +1062,12 @@ std::vector<double> SphSystem::sample_pressure_Pa(const std::vector<Vec3>& point
       out[i] = sum_w > 0.0 ? sum_p / sum_w : 0.0;
     }
   });
+  if (comm_) comm_->sum(std::span<double>(out));
   return out;
 }
 
 SphState SphSystem::state() const {
+  if (comm_) throw Error("SPH over ranks: checkpoints of a distributed fluid are not supported");
   SphState s;
   s.fluid = fluid_;
   s.wall_position = walls_.position_m;
@@ -1033,6 +1098,7 @@ SphState SphSystem::state() const {
 }
 
 void SphSystem::restore(SphState s) {
+  if (comm_) throw Error("SPH over ranks: checkpoints of a distributed fluid are not supported");
   const std::size_t nf = fluid_.size(), nw = walls_.size();
   if (s.fluid.size() != nf || s.wall_position.size() != nw || s.ff_start.size() != nf + 1 ||
       s.fw_start.size() != nf + 1 || s.wf_start.size() != nw + 1 || s.shift.size() != nf ||

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "millsim/core/comm.hpp"
+#include "millsim/core/slabs.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/sph/neighbours.hpp"
 #include "millsim/sph/particles.hpp"
@@ -75,6 +77,37 @@ class SphSystem {
 
   void initialise();       // wall kinematics, neighbour lists and the first evaluation
   void step(double dt_s);  // one kick-drift-kick step
+
+  // Over several ranks (DESIGN.md §8; sph/distribute.cpp): called by every rank on a system
+  // built with the whole fluid, before initialise(). Rank r then owns the fluid particles whose
+  // coordinate along `axis` lies in its slab and holds, as ghosts, the other ranks' particles
+  // within halo_m() of it: everything an owned particle's evaluation reads (its neighbours, and
+  // the fluid the boundary particles near it extrapolate from) is then held here. Ghosts are
+  // renewed from their owners twice a step (positions and velocities after the drift, densities
+  // after the continuity equation); particles change owner, and ghosts are chosen anew, at the
+  // neighbour rebuilds, which all ranks make at the same step. Every rank keeps all the boundary
+  // particles (the walls are the owner's surfaces, the same on every rank). The slab axis must
+  // not be periodic.
+  //
+  // Over ranks these are collective (every rank calls them) and return the whole fluid's values:
+  // total_mass_kg, total_momentum, max_speed_m_s, max_pressure_Pa, energy, sample_pressure_Pa,
+  // global_particles; surface_loads() is the whole fluid's load, node_forces_N() and
+  // last_wall_corrections(), wall_corrections() and density_holds() this rank's share (of the
+  // fluid it owns; summed over ranks they are the whole fluid's). fluid() holds owned particles and
+  // ghosts (is_owned); gather_fluid collects the owned ones. There are no checkpoints of a
+  // distributed fluid yet (state and restore refuse it).
+  void distribute(const Comm& comm, Slabs slabs, int axis = 2);
+  bool distributed() const { return comm_ != nullptr; }
+  bool is_owned(std::size_t a) const { return !comm_ || owned_[a] != 0; }
+  std::size_t owned_count() const { return comm_ ? owned_count_ : fluid_.size(); }
+  std::size_t global_particles() const;
+  const Slabs& slabs() const { return slabs_; }
+  // Ghost reach: the fluid a boundary particle within the list radius of an owned particle
+  // extrapolates from lies within twice the list radius of it.
+  double halo_m() const { return 2.0 * list_radius_m_; }
+  // Every rank's owned particles, in the order of their ids, on `root` (an empty fluid
+  // elsewhere); the fluid itself when not distributed. Collective.
+  Fluid gather_fluid(int root) const;
 
   // The largest stable step for flow speeds up to v_expected: the minimum of the acoustic,
   // viscous and (gravity) force limits.
@@ -151,6 +184,12 @@ class SphSystem {
   void forces_with(const K& kernel);
   void book_loads();
   void check_state(double dt_s) const;
+  // Over ranks (distribute.cpp): particles that left their slab go to its owner and the ghosts
+  // are chosen anew (before a rebuild); update_ghosts renews the ghosts' state from their
+  // owners, positions and velocities or densities.
+  void redistribute();
+  void update_ghosts(bool motion);
+  bool any_rank(bool value) const { return comm_ ? comm_->any(value) : value; }
 
   Fluid fluid_;
   WallParticles walls_;
@@ -197,6 +236,18 @@ class SphSystem {
   std::vector<std::vector<Index>> list_blocks_;  // rebuild_neighbours' per-block buffers
   long long steps_ = 0, rebuilds_ = 0, wall_corrections_ = 0, density_holds_ = 0;
   double wall_work_J_ = 0.0, wall_power_W_ = 0.0, initial_mechanical_J_ = 0.0;
+  // Distribution over ranks (none: comm_ is null and every particle is owned).
+  const Comm* comm_ = nullptr;
+  Slabs slabs_;
+  int axis_ = 2;
+  double halo_width_m_ = 0.0;
+  std::vector<std::uint8_t> owned_;  // per fluid particle: 1 owned, 0 a ghost
+  std::size_t owned_count_ = 0, global_particles_ = 0;
+  // Per rank: the local particles sent to it as ghosts, and those received from it, in the
+  // order of the messages.
+  std::vector<std::vector<Index>> ghost_send_, ghost_recv_;
+  std::vector<Bytes> ghost_out_, ghost_in_;  // kept from step to step
+  std::vector<double> reduce_buffer_;
 };
 
 }  // namespace millsim::sph
