@@ -59,22 +59,38 @@ void print_info(const millsim::sim::Simulation& sim, int ranks) {
     fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s,
                i.contact_time_s / i.dt_s);
   }
-  if (sim.has_dem() && ranks > 1) {
+  if ((sim.has_dem() || sim.has_pulp()) && ranks > 1) {
     const millsim::sim::SlabLoad load = sim.slab_load(ranks);
-    std::string cuts, balls, ghosts;
-    std::size_t most = 0;
-    for (std::size_t r = 0; r < load.balls.size(); ++r) {
-      balls += fmt::format("{}{}", r ? " / " : "", load.balls[r]);
-      ghosts += fmt::format("{}{}", r ? " / " : "", load.ghosts[r]);
-      most = std::max(most, load.balls[r]);
-    }
+    // "a / b" per rank, and how far the most loaded rank is above the mean.
+    auto per_rank = [](const std::vector<std::size_t>& v, std::size_t total) {
+      std::string text;
+      std::size_t most = 0;
+      for (std::size_t r = 0; r < v.size(); ++r) {
+        text += fmt::format("{}{}", r ? " / " : "", v[r]);
+        most = std::max(most, v[r]);
+      }
+      const double mean = static_cast<double>(total) / static_cast<double>(v.size());
+      return std::make_pair(text,
+                            mean > 0.0 ? 100.0 * (static_cast<double>(most) / mean - 1.0) : 0.0);
+    };
+    std::string cuts;
     for (double c : load.cuts_m) cuts += fmt::format("{}{:.4g}", cuts.empty() ? "" : ", ", c);
-    const double mean = static_cast<double>(i.balls) / ranks;
     fmt::print("decomposition       {} ranks, slabs along the axis cut at z = {} m\n", ranks, cuts);
-    fmt::print(
-        "load balance        balls per rank {} (the largest {:.1f} % above the mean); ghosts per "
-        "rank {} (within {:.3g} m of a slab)\n",
-        balls, 100.0 * (static_cast<double>(most) / mean - 1.0), ghosts, load.halo_m);
+    if (sim.has_dem()) {
+      const auto [balls, above] = per_rank(load.balls, i.balls);
+      fmt::print(
+          "load balance        balls per rank {} (the largest {:.1f} % above the mean); ghosts per "
+          "rank {} (within {:.3g} m of a slab)\n",
+          balls, above, per_rank(load.ghosts, 0).first, load.halo_m);
+    }
+    if (sim.has_pulp()) {
+      const auto [pulp, above] = per_rank(load.pulp, i.pulp_particles);
+      fmt::print(
+          "pulp balance        particles per rank {} (the largest {:.1f} % above the mean); ghosts "
+          "per rank {} (within {:.3g} m of a slab){}\n",
+          pulp, above, per_rank(load.pulp_ghosts, 0).first, load.pulp_halo_m,
+          sim.has_dem() ? ", as filled in before the charge settles" : "");
+    }
   }
   if (sim.has_structure()) {
     const auto& st = s.structure;

@@ -2,8 +2,9 @@
 # The dry mill on 2 ranks (mpirun) against 1: the slabs reproduce one rank's trajectories bit for
 # bit, so the torque series, the mean torque, the charge shape and the collision counts agree to
 # round-off (sums over balls in another order); the ball count is conserved; rank 0 writes one
-# set of files and nothing of the other rank is left. Scenarios whose pulp or FE structure is not
-# spread yet are refused with a clear error on every rank.
+# set of files and nothing of the other rank is left. The wet mill (pulp and balls) likewise, to
+# round-off that the charge amplifies. Scenarios with an FE structure (not spread yet) are refused
+# with a clear error on every rank.
 set -u
 bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -120,17 +121,81 @@ assert open(os.path.join(sys.argv[1], "torque.csv")).read() == \
        open(os.path.join(sys.argv[2], "torque.csv")).read(), "torque.csv differs"
 PY
 
-# Not spread yet: refused with the key and what to do, exit code 2, and nothing written.
-mpi run "$src/cases/sala/wet-quick.toml" --out "$tmp/wet" --quiet > "$tmp/wet.out" 2> "$tmp/wet.err"
+# The wet mill (balls and pulp, SPH-DEM) on 2 ranks against 1. The pulp's pair sums run in
+# another order over ranks (its neighbours are numbered differently), so the runs agree to
+# round-off at first, and the charge's contacts amplify it (the series part after some 30 ms, the
+# means then agree to about 1 %, not asserted here for a run this short): the torque of the first
+# 15 ms must agree to 1e-9, and no pulp particle or ball is lost or duplicated.
+wet=(--quiet --set charge.filling_fraction=0.05 --set pulp.charge_settle_time_s=0.05
+     --set drive.start_time_s=0.02 --set drive.ramp_time_s=0.05 --set analysis.settling_time_s=0.1
+     --set output.vtk_interval_s=0.1)
+wcase="$src/cases/sala/wet-quick.toml"
+"$bin" info "$wcase" --ranks 2 > "$tmp/winfo" 2>/dev/null || fail "info --ranks 2 (wet)"
+grep -q "pulp balance        particles per rank 4938 / 5015" "$tmp/winfo" ||
+  fail "info: no pulp balance line: $(cat "$tmp/winfo")"
+"$bin" run "$wcase" --out "$tmp/wet1" --end-time 0.2 "${wet[@]}" > /dev/null 2> "$tmp/wet1.err" ||
+  fail "wet, 1 rank: $(cat "$tmp/wet1.err")"
+mpi run "$wcase" --out "$tmp/wet2" --end-time 0.2 "${wet[@]}" > /dev/null 2> "$tmp/wet2.err" ||
+  fail "wet, 2 ranks: $(cat "$tmp/wet2.err")"
+ls -a "$tmp/wet2" | grep -q '^\.rank' && fail "wet, 2 ranks: a rank's scratch folder was left"
+/usr/bin/python3 - "$tmp/wet1" "$tmp/wet2" <<'PY' || fail "the wet mill on 2 ranks differs from 1"
+import csv, json, os, re, sys
+one, two = sys.argv[1], sys.argv[2]
+a = json.load(open(os.path.join(one, "summary.json")))
+b = json.load(open(os.path.join(two, "summary.json")))
+assert b["ranks"] == 2 and b["completed"] is True
+assert sum(b["rank_pulp_particles"]) == b["pulp_particles"] == a["pulp_particles"], \
+    (b["rank_pulp_particles"], b["pulp_particles"], a["pulp_particles"])
+assert min(b["rank_pulp_particles"]) > 0 and min(b["rank_balls"]) > 0
+assert sum(b["rank_balls"]) == b["balls"] == a["balls"]
+# The masses are summed in another order: round-off only.
+assert abs(b["pulp_mass_kg"] - a["pulp_mass_kg"]) <= 1e-12 * a["pulp_mass_kg"]
+assert b["pulp_leaked"] == 0 and b["pulp_inside_balls"] == a["pulp_inside_balls"] == 0
+ta = list(csv.reader(open(os.path.join(one, "torque_full.csv"))))[1:]
+tb = list(csv.reader(open(os.path.join(two, "torque_full.csv"))))[1:]
+assert len(ta) == len(tb) > 3000
+early = [(ra, rb) for ra, rb in zip(ta, tb) if float(ra[0]) <= 0.015]
+assert len(early) > 3000
+for ra, rb in early:
+    x, y = float(ra[2]), float(rb[2])
+    assert ra[0] == rb[0] and abs(x - y) <= 1e-9 * (abs(x) + 1e-3), (ra, rb)
+# One set of frames: every pulp particle in each pulp frame.
+pvd = open(os.path.join(two, "series.pvd")).read()
+pulp = [f for f in re.findall(r'file="([^"]+)"', pvd) if "pulp_" in f]
+assert pulp
+for f in pulp:
+    head = open(os.path.join(two, f), "rb").read(4000).decode("latin-1")
+    assert 'NumberOfPoints="%d"' % b["pulp_particles"] in head, f
+PY
+# Stopped at 0.13 s and resumed on 2 ranks: the uninterrupted 2-rank run exactly.
+mpi run "$wcase" --out "$tmp/wetp" --end-time 0.13 "${wet[@]}" > /dev/null 2> "$tmp/wetp.err" ||
+  fail "wet, 2 ranks to 0.13 s: $(cat "$tmp/wetp.err")"
+mpi run --resume "$tmp/wetp" --end-time 0.2 --quiet > /dev/null 2> "$tmp/wetr.err" ||
+  fail "wet, resume on 2 ranks: $(cat "$tmp/wetr.err")"
+cmp -s "$tmp/wet2/torque.csv" "$tmp/wetp/torque.csv" ||
+  fail "wet: the resumed 2-rank run's torque.csv differs from the uninterrupted one"
+/usr/bin/python3 - "$tmp/wet2" "$tmp/wetp" <<'PY' || fail "wet: the resumed 2-rank run differs"
+import json, os, sys
+a = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+b = json.load(open(os.path.join(sys.argv[2], "summary.json")))
+assert b["restarts"] == 1
+for k in ["torque_mean_Nm", "pulp_energy_J", "pulp_wall_corrections", "pulp_work_on_balls_J",
+          "rank_pulp_particles", "torque_pulp_share_Nm"]:
+    assert a[k] == b[k], (k, a[k], b[k])
+PY
+
+# Not spread yet: the FE structure is refused with the key and what to do, exit code 2, and
+# nothing written.
+mpi run "$src/cases/sala/dry-elastic.toml" --out "$tmp/fe" --quiet > "$tmp/fe.out" 2> "$tmp/fe.err"
 code=$?
-[[ $code -eq 2 ]] || fail "wet mill on 2 ranks: exit code $code, expected 2"
-grep -q "pulp.enabled = true: expected a scenario without pulp and FE structure on 2 ranks" "$tmp/wet.err" ||
-  fail "wet mill on 2 ranks: message: $(cat "$tmp/wet.err")"
-[[ -e "$tmp/wet/summary.json" ]] && fail "wet mill on 2 ranks: wrote a summary"
+[[ $code -eq 2 ]] || fail "FE structure on 2 ranks: exit code $code, expected 2"
+grep -q 'structure.model = "fe": expected a scenario without FE structure on 2 ranks' "$tmp/fe.err" ||
+  fail "FE structure on 2 ranks: message: $(cat "$tmp/fe.err")"
+[[ -e "$tmp/fe/summary.json" ]] && fail "FE structure on 2 ranks: wrote a summary"
 # Commands that are not spread are refused, not run twice into the same files.
 mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"
 code=$?
 [[ $code -eq 2 ]] || fail "verify on 2 ranks: exit code $code, expected 2"
 grep -q "mpirun = 2 ranks: expected one rank for this command" "$tmp/verify.err" ||
   fail "verify on 2 ranks: message: $(cat "$tmp/verify.err")"
-echo "2 ranks: the dry mill equals 1 rank to round-off, balls conserved, one set of files"
+echo "2 ranks: the dry mill equals 1 rank to round-off, the wet mill to round-off amplified by the charge, balls and pulp conserved, one set of files, exact resumes"

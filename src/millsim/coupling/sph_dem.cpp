@@ -225,6 +225,49 @@ void SphDemCoupling::kick(dem::Balls& balls, double pair_dt_s, double correction
   work_on_balls_J_ += work;
 }
 
+void SphDemCoupling::sum_loads(const Comm& comm) {
+  std::vector<double>& sums = reduce_buffer_;
+  sums.resize(12 * pair_.size());
+  for (std::size_t b = 0; b < pair_.size(); ++b)
+    for (int d = 0; d < 3; ++d) {
+      sums[12 * b + d] = pair_[b].force_N[d];
+      sums[12 * b + 3 + d] = pair_[b].torque_Nm[d];
+      sums[12 * b + 6 + d] = correction_[b].force_N[d];
+      sums[12 * b + 9 + d] = correction_[b].torque_Nm[d];
+    }
+  comm.sum(sums);
+  for (std::size_t b = 0; b < pair_.size(); ++b)
+    for (int d = 0; d < 3; ++d) {
+      pair_[b].force_N[d] = sums[12 * b + d];
+      pair_[b].torque_Nm[d] = sums[12 * b + 3 + d];
+      correction_[b].force_N[d] = sums[12 * b + 6 + d];
+      correction_[b].torque_Nm[d] = sums[12 * b + 9 + d];
+    }
+}
+
+void SphDemCoupling::kick_held(dem::Balls& held, const std::vector<Index>& global_id,
+                               const std::vector<std::uint8_t>& owned, const Comm& comm,
+                               double pair_dt_s, double correction_dt_s) {
+  if (global_id.size() != held.size() || owned.size() != held.size())
+    throw Error("SPH-DEM coupling: the held balls' numbers do not match the balls");
+  double work = 0.0;
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    const auto b = static_cast<std::size_t>(global_id[k]);
+    if (b >= pair_.size()) throw Error("SPH-DEM coupling: a held ball is not of the charge");
+    const Vec3 impulse = pair_dt_s * pair_[b].force_N + correction_dt_s * correction_[b].force_N;
+    const Vec3 angular =
+        pair_dt_s * pair_[b].torque_Nm + correction_dt_s * correction_[b].torque_Nm;
+    const double m = held.mass_kg[k], I = held.inertia_kg_m2[k];
+    Vec3& v = held.velocity_m_s[k];
+    Vec3& w = held.omega_rad_s[k];
+    const double before = 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm();
+    v += impulse / m;
+    w += angular / I;
+    if (owned[k]) work += 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm() - before;
+  }
+  work_on_balls_J_ += comm.sum(work);
+}
+
 Vec3 SphDemCoupling::total_force_N() const {
   Vec3 f = Vec3::Zero();
   for (std::size_t b = 0; b < pair_.size(); ++b) f += pair_[b].force_N + correction_[b].force_N;

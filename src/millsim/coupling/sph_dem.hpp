@@ -22,6 +22,7 @@
 
 #include <vector>
 
+#include "millsim/core/comm.hpp"
 #include "millsim/core/types.hpp"
 #include "millsim/dem/balls.hpp"
 #include "millsim/geometry/surface.hpp"
@@ -42,8 +43,8 @@ inline constexpr double kBallPenetrationLimit = 0.4;
 inline constexpr double kMinBallDiameterInSpacings = 6.0;
 
 struct SphDemSettings {
-  double dp_m = 0.0;          // SPH particle spacing
-  double wall_depth_m = 0.0;  // boundary particles fill each ball to this depth (kernel support)
+  double dp_m = 0.0;            // SPH particle spacing
+  double wall_depth_m = 0.0;    // boundary particles fill each ball to this depth (kernel support)
   int sphere_subdivisions = 2;  // of the icosahedron: 320 triangles per ball
 };
 
@@ -91,6 +92,17 @@ class SphDemCoupling {
   // 0 with the first). The kinetic energy this gives the balls is booked as the fluid's work.
   void kick(dem::Balls& balls, double pair_dt_s, double correction_dt_s);
 
+  // Over ranks (the balls and the fluid spread in slabs, DESIGN.md §8): every rank holds every
+  // ball's surface, placed from all balls (DemSystem::gather_balls(-1)) and gathered against
+  // them; its SPH system books on them the load of the fluid it owns, and sum_loads adds the
+  // ranks' shares (collective). kick_held then kicks the balls a rank holds, `global_id[k]`
+  // being the number of its ball k and `owned[k]` whether it is its own: the work is that of the
+  // owned balls, summed over the ranks (collective).
+  void sum_loads(const Comm& comm);
+  void kick_held(dem::Balls& held, const std::vector<Index>& global_id,
+                 const std::vector<std::uint8_t>& owned, const Comm& comm, double pair_dt_s,
+                 double correction_dt_s);
+
   const std::vector<BallLoad>& pair_loads() const { return pair_; }
   const std::vector<BallLoad>& correction_loads() const { return correction_; }
   double work_on_balls_J() const { return work_on_balls_J_; }
@@ -106,6 +118,7 @@ class SphDemCoupling {
   std::vector<BallLoad> pair_, correction_;
   double max_radius_m_ = 0.0;
   double work_on_balls_J_ = 0.0;
+  std::vector<double> reduce_buffer_;  // sum_loads, kept between steps
 };
 
 }  // namespace millsim::coupling

@@ -277,9 +277,16 @@ Balls DemSystem::gather_balls(int root) const {
     put_bits(mine, balls_.mass_kg[b]);
     put_bits(mine, balls_.inertia_kg_m2[b]);
   }
-  const std::vector<Bytes> parts = comm_->gather(mine, root);
+  std::vector<Bytes> parts;
+  if (root >= 0) {
+    parts = comm_->gather(mine, root);
+  } else {
+    // To every rank: each sends its part to all.
+    const std::vector<Bytes> to(static_cast<std::size_t>(comm_->size()), mine);
+    comm_->exchange(to, parts);
+  }
   Balls all;
-  if (comm_->rank() != root) return all;
+  if (root >= 0 && comm_->rank() != root) return all;
   const std::size_t n = global_balls_;
   all.position_m.assign(n, Vec3::Zero());
   all.velocity_m_s.assign(n, Vec3::Zero());

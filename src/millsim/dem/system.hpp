@@ -150,8 +150,8 @@ class DemSystem {
   // A rank holds as ghosts the other ranks' balls whose centres lie within this of its slab: the
   // reach of a pair (two largest radii) and the Verlet skin.
   double halo_m() const { return 2.0 * max_radius_m_ + settings_.skin_m; }
-  // Collective: every ball's state in global order on `root` (ghosts left out), empty elsewhere.
-  // One rank: a copy of balls().
+  // Collective: every ball's state in global order on `root` (ghosts left out), empty elsewhere;
+  // root < 0: on every rank. One rank: a copy of balls().
   Balls gather_balls(int root = 0) const;
 
   // Normal impact energies ½ m* v_n² of the contacts that began in the last evaluation, ball-ball

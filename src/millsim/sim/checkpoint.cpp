@@ -341,6 +341,13 @@ void members(A& a, S& s) {
   a.field("wall_work_J", s.wall_work_J);
   a.field("wall_power_W", s.wall_power_W);
   a.field("initial_mechanical_J", s.initial_mechanical_J);
+  a.field("ranks", s.ranks);
+  a.field("axis", s.axis);
+  a.field("slab_cuts_m", s.slab_cuts_m);
+  a.field("owned", s.owned);
+  a.field("ghost_send", s.ghost_send);
+  a.field("ghost_recv", s.ghost_recv);
+  a.field("global_particles", s.global_particles);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, coupling::DemFemSlot>

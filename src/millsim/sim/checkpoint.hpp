@@ -32,7 +32,8 @@ namespace millsim::sim {
 // 6: the wet mill (the pulp's work on the balls), the pulp's probe and torque averages.
 // 7: the wet mill on the FE structure (the pulp's work on the structure).
 // 8: the pulp's fluid pairs listed once (half list).
-inline constexpr std::uint32_t kCheckpointFormatVersion = 9;  // 9: DEM state over ranks
+// 9: the DEM over ranks (per-rank files).
+inline constexpr std::uint32_t kCheckpointFormatVersion = 10;  // 10: SPH state over ranks
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 

@@ -212,7 +212,14 @@ double PulpModel::mill_torque_Nm() const {
 
 std::size_t PulpModel::inside_balls(const dem::Balls& balls) const {
   if (!balls_) return 0;
-  return balls_->fluid_inside(sph_->fluid().position_m, balls, 0.5 * sph_->settings().dp_m);
+  if (!sph_->distributed())
+    return balls_->fluid_inside(sph_->fluid().position_m, balls, 0.5 * sph_->settings().dp_m);
+  std::vector<Vec3> own;
+  for (std::size_t a = 0; a < sph_->fluid().size(); ++a)
+    if (sph_->is_owned(a)) own.push_back(sph_->fluid().position_m[a]);
+  const auto n =
+      static_cast<long long>(balls_->fluid_inside(own, balls, 0.5 * sph_->settings().dp_m));
+  return static_cast<std::size_t>(sph_->comm()->sum(n));
 }
 
 std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
@@ -228,18 +235,24 @@ std::size_t PulpModel::leaked() const {
   // fluid and the first boundary particles, and the fluid starts on the lattice up to the
   // surface): a particle counts as through the wall when more than dp/2 behind it.
   const double limit = 0.5 * sph_->settings().dp_m;
-  std::size_t n = 0;
-  for (const Vec3& x : sph_->fluid().position_m)
-    if (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit)
+  long long n = 0;
+  for (std::size_t a = 0; a < sph_->fluid().size(); ++a) {
+    const Vec3& x = sph_->fluid().position_m[a];
+    if (sph_->is_owned(a) &&
+        (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit))
       ++n;
-  return n;
+  }
+  return static_cast<std::size_t>(sph_->distributed() ? sph_->comm()->sum(n) : n);
 }
 
 double PulpModel::deepest_behind_wall_m() const {
   double deepest = -std::numeric_limits<double>::infinity();
-  for (const Vec3& x : sph_->fluid().position_m)
-    deepest = std::max({deepest, std::hypot(x[0], x[1]) - radius_m_, -x[2], x[2] - length_m_});
-  return deepest;
+  for (std::size_t a = 0; a < sph_->fluid().size(); ++a) {
+    const Vec3& x = sph_->fluid().position_m[a];
+    if (sph_->is_owned(a))
+      deepest = std::max({deepest, std::hypot(x[0], x[1]) - radius_m_, -x[2], x[2] - length_m_});
+  }
+  return sph_->distributed() ? sph_->comm()->max(deepest) : deepest;
 }
 
 }  // namespace millsim::sim

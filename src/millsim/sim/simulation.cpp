@@ -90,12 +90,11 @@ std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
 Simulation::Simulation(Scenario scenario)
     : scenario_(std::move(scenario)), comm_(&parallel::world()) {
   const Scenario& s = scenario_;
-  if (comm_->size() > 1 && (s.pulp.enabled || s.structure.fe))
-    throw InputError(s.pulp.enabled ? "pulp.enabled" : "structure.model",
-                     s.pulp.enabled ? "true" : "\"fe\"",
-                     fmt::format("a scenario without pulp and FE structure on {} ranks (the pulp "
-                                 "and the structure are not spread over ranks yet: run this "
-                                 "scenario on one rank, with threads)",
+  if (comm_->size() > 1 && s.structure.fe)
+    throw InputError("structure.model", "\"fe\"",
+                     fmt::format("a scenario without FE structure on {} ranks (the structure is "
+                                 "not spread over ranks yet: run this scenario on one rank, with "
+                                 "threads)",
                                  comm_->size()));
   drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
   info_.critical_speed_rpm = s.drive.critical_speed_rpm;
@@ -111,16 +110,28 @@ std::unique_ptr<PulpModel> Simulation::new_pulp() const {
   // run builds the same boundary particles as the run it continues.
   std::optional<geometry::Surface> lining;
   if (fe_) lining = fe_->reference_contact_surface();
-  return std::make_unique<PulpModel>(scenario_, drive_.omega_rad_s, dem_ ? &dem_->balls() : nullptr,
+  // Over ranks every rank builds the whole pulp around all balls (the same on each), then keeps
+  // its slab of it (spread_pulp).
+  const dem::Balls all = dem_ && dem_->distributed() ? dem_->gather_balls(-1) : dem::Balls{};
+  const dem::Balls* balls = dem_ ? (dem_->distributed() ? &all : &dem_->balls()) : nullptr;
+  return std::make_unique<PulpModel>(scenario_, drive_.omega_rad_s, balls,
                                      lining ? &*lining : nullptr);
 }
 
-void Simulation::build_pulp() {
+void Simulation::spread_pulp() {
+  if (comm_->size() > 1)
+    pulp_->mutable_system().distribute(
+        *comm_, Slabs::uniform(0.0, scenario_.drum.length_m, comm_->size()), /*axis=*/2);
+}
+
+void Simulation::build_pulp_info() {
   const Scenario& s = scenario_;
   pulp_ = new_pulp();
   const sph::SphSystem& sys = pulp_->system();
   info_.pulp_particles = sys.fluid().size();
   info_.pulp_wall_particles = sys.walls().size();
+  pulp_initial_z_m_.clear();
+  for (const Vec3& p : sys.fluid().position_m) pulp_initial_z_m_.push_back(p.z());
   info_.pulp_mass_kg = sys.total_mass_kg();
   info_.pulp_volume_m3 =
       static_cast<double>(info_.pulp_particles) * sys.settings().particle_volume();
@@ -154,6 +165,11 @@ void Simulation::build_pulp() {
   info_.estimated_wall_time_s = static_cast<double>(info_.steps) *
                                 static_cast<double>(info_.pulp_particles) *
                                 kEstimatedSecondsPerPulpParticleStep / std::max(1, thread_count());
+}
+
+void Simulation::build_pulp() {
+  build_pulp_info();
+  spread_pulp();
 }
 
 void Simulation::settle_charge_for_pulp(const RunOptions& options) {
@@ -209,6 +225,7 @@ void Simulation::settle_charge_for_pulp(const RunOptions& options) {
                     "particles, not the {} and {} of the set-up",
                     pulp_->system().fluid().size(), pulp_->system().walls().size(),
                     info_.pulp_particles, info_.pulp_wall_particles));
+  spread_pulp();
 }
 
 namespace {
@@ -348,18 +365,27 @@ void Simulation::build_dem() {
 
 SlabLoad Simulation::slab_load(int ranks) const {
   SlabLoad load;
-  if (!dem_ || ranks < 1) return load;
+  if (ranks < 1) return load;
   const Slabs slabs = Slabs::uniform(0.0, scenario_.drum.length_m, ranks);
   load.cuts_m = slabs.cuts_m();
-  load.halo_m = dem_->halo_m();
-  load.balls.assign(static_cast<std::size_t>(ranks), 0);
-  load.ghosts.assign(static_cast<std::size_t>(ranks), 0);
-  for (const double z : initial_z_m_) {
-    const int owner = slabs.owner(z);
-    ++load.balls[static_cast<std::size_t>(owner)];
-    for (int r = 0; r < ranks; ++r)
-      if (r != owner && slabs.distance_m(r, z) < load.halo_m)
-        ++load.ghosts[static_cast<std::size_t>(r)];
+  auto count = [&](const std::vector<double>& zs, double halo, std::vector<std::size_t>& own,
+                   std::vector<std::size_t>& ghosts) {
+    own.assign(static_cast<std::size_t>(ranks), 0);
+    ghosts.assign(static_cast<std::size_t>(ranks), 0);
+    for (const double z : zs) {
+      const int owner = slabs.owner(z);
+      ++own[static_cast<std::size_t>(owner)];
+      for (int r = 0; r < ranks; ++r)
+        if (r != owner && slabs.distance_m(r, z) < halo) ++ghosts[static_cast<std::size_t>(r)];
+    }
+  };
+  if (dem_) {
+    load.halo_m = dem_->halo_m();
+    count(initial_z_m_, load.halo_m, load.balls, load.ghosts);
+  }
+  if (pulp_) {
+    load.pulp_halo_m = pulp_->system().halo_m();
+    count(pulp_initial_z_m_, load.pulp_halo_m, load.pulp, load.pulp_ghosts);
   }
   return load;
 }
@@ -477,7 +503,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   pulp = pulp_.get();
   std::optional<SphDemStepper> wet_stepper;
   if (wet)
-    wet_stepper.emplace(*dem, pulp_->mutable_system(), *pulp_->ball_coupling(), pulp_dem_steps_);
+    wet_stepper.emplace(*dem, pulp_->mutable_system(), *pulp_->ball_coupling(), pulp_dem_steps_,
+                        comm_);
   // The pulp on the FE structure (SPH-FEM): its kick joins the balls' load on the structure.
   coupling::SphFemCoupling* pulp_on_structure = pulp ? pulp->structure_coupling() : nullptr;
   // Over several ranks every rank runs the same loop (the reductions are collective) and rank 0
@@ -756,7 +783,24 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     rs.pulp_pressure_max_Pa = std::max(rs.pulp_pressure_max_Pa, pulp->system().max_pressure_Pa());
   };
   auto write_pulp = [&] {
-    const sph::Fluid& f = pulp->system().fluid();
+    // Over ranks rank 0 writes every rank's own particles, and the walls' load summed.
+    const sph::Fluid gathered = spread ? pulp->system().gather_fluid(0) : sph::Fluid{};
+    const sph::Fluid& f = spread ? gathered : pulp->system().fluid();
+    std::vector<std::vector<Vec3>> summed_forces;
+    if (spread) {
+      summed_forces = pulp->system().node_forces_N();
+      std::vector<double> flat;
+      for (const auto& surface : summed_forces)
+        for (const Vec3& F : surface) flat.insert(flat.end(), {F[0], F[1], F[2]});
+      comm.sum(flat);
+      std::size_t k = 0;
+      for (auto& surface : summed_forces)
+        for (Vec3& F : surface) {
+          F = Vec3(flat[k], flat[k + 1], flat[k + 2]);
+          k += 3;
+        }
+    }
+    const auto& all_node_forces = spread ? summed_forces : pulp->system().node_forces_N();
     std::vector<double> id(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) id[i] = static_cast<double>(f.id[i]);
     const std::string name = fmt::format("vtk/pulp_{:06}.vtp", rs.frame);
@@ -772,7 +816,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     std::vector<double> part, node_force, node_pressure;
     for (std::size_t w = 0; w < pulp->mill_surfaces().size(); ++w) {
       const auto& surf = *pulp->mill_surfaces()[w];
-      const auto& forces = pulp->system().node_forces_N()[w];
+      const auto& forces = all_node_forces[w];
       const Index base = static_cast<Index>(nodes.size());
       std::vector<Vec3> area_normal(surf.nodes_m.size(), Vec3::Zero());
       for (const auto& t3 : surf.triangles) {
@@ -1342,11 +1386,17 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     const std::size_t leaked = pulp->leaked();
     j["pulp_leaked"] = leaked;
     j["pulp_behind_wall_max_m"] = std::max(pulp->deepest_behind_wall_m(), 0.0);
-    j["pulp_wall_corrections"] = sys.wall_corrections();
+    j["pulp_wall_corrections"] = spread ? comm.sum(sys.wall_corrections()) : sys.wall_corrections();
     j["pulp_neighbour_rebuilds"] = sys.neighbour_rebuilds();
-    j["pulp_density_holds"] = sys.density_holds();
+    j["pulp_density_holds"] = spread ? comm.sum(sys.density_holds()) : sys.density_holds();
+    if (spread) {
+      std::vector<long long> owned(static_cast<std::size_t>(comm.size()), 0);
+      owned[static_cast<std::size_t>(comm.rank())] = static_cast<long long>(sys.owned_count());
+      comm.sum(owned);
+      j["rank_pulp_particles"] = owned;  // pulp particles each rank owned at the end
+    }
     j["pulp_steps"] = sys.steps();
-    if (leaked > 0)
+    if (leaked > 0 && root)
       std::fprintf(stderr,
                    "millsim: warning: %zu of %zu pulp particles ended behind the mill's walls "
                    "(pulp_leaked), the deepest %.2g m = %.2g dp; the wall treatment does not "
@@ -1373,8 +1423,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
             ? nlohmann::json(rs.pulp_torque_integral_Nms / rs.pulp_torque_window_s)
             : nlohmann::json(nullptr);
     if (wet) {
-      const dem::Balls& b = dem->balls();
-      const std::size_t inside = pulp->inside_balls(b);
+      const dem::Balls gathered = spread ? dem->gather_balls(-1) : dem::Balls{};
+      const std::size_t inside = pulp->inside_balls(spread ? gathered : dem->balls());
       j["pulp_inside_balls"] = inside;
       j["pulp_ball_resolution"] = info_.pulp_ball_resolution;
       j["pulp_dem_steps"] = pulp_dem_steps_;
@@ -1394,7 +1444,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       }
       if (pulp_on_structure)
         j["pulp_work_on_structure_J"] = pulp_on_structure->work_on_structure_J();
-      if (inside > 0)
+      if (inside > 0 && root)
         std::fprintf(stderr,
                      "millsim: warning: %zu pulp particles ended more than dp/2 inside a ball "
                      "(pulp_inside_balls); the balls' walls do not hold them at this resolution\n",

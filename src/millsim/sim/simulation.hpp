@@ -66,6 +66,10 @@ struct SlabLoad {
   std::vector<double> cuts_m;
   std::vector<std::size_t> balls, ghosts;
   double halo_m = 0.0;  // ghosts are the other slabs' balls within this of the slab
+  // The pulp as filled in (before the charge settles, for the wet mill): particles per slab, and
+  // the other slabs' particles within the pulp's halo (twice the SPH list radius).
+  std::vector<std::size_t> pulp, pulp_ghosts;
+  double pulp_halo_m = 0.0;
 };
 
 struct RunOptions {
@@ -112,13 +116,16 @@ class Simulation {
   void build_structure();
   void build_coupling();
   void build_pulp();
+  void build_pulp_info();  // the pulp on every rank whole, and what `info` reports of it
+  void spread_pulp();      // over ranks: each keeps its slab of the pulp (sph::SphSystem)
   std::unique_ptr<PulpModel> new_pulp() const;  // over the balls and the FE lining, if any
   // The wet mill, before the run: the balls settle alone in the mill at rest for
   // pulp.charge_settle_time_s, and the pulp is filled around the settled bed.
   void settle_charge_for_pulp(const RunOptions& options);
 
   std::unique_ptr<dem::DemSystem> dem_;
-  std::vector<double> initial_z_m_;  // the placed charge's axial positions (slab_load)
+  std::vector<double> initial_z_m_;       // the placed charge's axial positions (slab_load)
+  std::vector<double> pulp_initial_z_m_;  // the pulp's, as filled in (slab_load)
   std::unique_ptr<fem::FeSystem> fe_;
   std::unique_ptr<coupling::DemFemContact> contact_;  // balls on the FE structure
   std::vector<dem::PairLaw> fe_laws_;                 // ball-lining, ball-lifter (when coupled)

@@ -17,8 +17,11 @@ namespace millsim::sim {
 class SphDemStepper {
  public:
   // The systems are owned elsewhere and must outlive the stepper. dem_steps_per_sph_step >= 1.
+  // Over ranks (dem and sph distributed on the ranks of one Comm) the coupling places every
+  // ball's surface from all balls, gathered to every rank at each SPH step, and the fluid's load
+  // on a ball is summed over the ranks (coupling::SphDemCoupling::sum_loads).
   SphDemStepper(dem::DemSystem& dem, sph::SphSystem& sph, coupling::SphDemCoupling& coupling,
-                int dem_steps_per_sph_step);
+                int dem_steps_per_sph_step, const Comm* comm = nullptr);
 
   // The first evaluation of the fluid with the ball surfaces where the balls are (sph.initialise()
   // is called here, after the other walls were placed), and the fluid's load on the balls.
@@ -49,9 +52,19 @@ class SphDemStepper {
   const Timing& timing() const { return timing_; }
 
  private:
+  // Every ball (gathered over ranks; one rank: the DEM's own).
+  const dem::Balls& all_balls();
+  void place_balls();  // the balls' surfaces in the fluid where the balls are
+  void gather_loads();
+  void kick(double pair_dt_s, double correction_dt_s);
+
   dem::DemSystem& dem_;
   sph::SphSystem& sph_;
   coupling::SphDemCoupling& coupling_;
+  const Comm* comm_ = nullptr;  // over ranks; null on one
+  dem::Balls all_;              // over ranks: every ball, of the last gather
+  std::vector<Index> held_id_;
+  std::vector<std::uint8_t> held_owned_;
   int n_ = 1;
   bool sph_stepped_ = false;
   Timing timing_;

@@ -1067,7 +1067,6 @@ std::vector<double> SphSystem::sample_pressure_Pa(const std::vector<Vec3>& point
 }
 
 SphState SphSystem::state() const {
-  if (comm_) throw Error("SPH over ranks: checkpoints of a distributed fluid are not supported");
   SphState s;
   s.fluid = fluid_;
   s.wall_position = walls_.position_m;
@@ -1094,12 +1093,40 @@ SphState SphSystem::state() const {
   s.wall_work_J = wall_work_J_;
   s.wall_power_W = wall_power_W_;
   s.initial_mechanical_J = initial_mechanical_J_;
+  if (comm_) {
+    s.ranks = comm_->size();
+    s.axis = axis_;
+    s.slab_cuts_m = slabs_.cuts_m();
+    s.owned = owned_;
+    s.ghost_send = ghost_send_;
+    s.ghost_recv = ghost_recv_;
+    s.global_particles = global_particles_;
+  }
   return s;
 }
 
 void SphSystem::restore(SphState s) {
-  if (comm_) throw Error("SPH over ranks: checkpoints of a distributed fluid are not supported");
-  const std::size_t nf = fluid_.size(), nw = walls_.size();
+  const int ranks = comm_ ? comm_->size() : 1;
+  if (s.ranks != ranks)
+    throw Error(fmt::format(
+        "checkpoint does not fit this run: its pulp was spread over {} ranks, this run has {} "
+        "(resume on the same number of ranks)",
+        s.ranks, ranks));
+  // Over ranks a rank holds its own particles and its ghosts: their number is the checkpoint's.
+  const std::size_t nf = comm_ ? s.fluid.size() : fluid_.size(), nw = walls_.size();
+  if (comm_) {
+    bool fits = s.axis == axis_ && s.slab_cuts_m == slabs_.cuts_m() && s.owned.size() == nf &&
+                s.ghost_send.size() == static_cast<std::size_t>(ranks) &&
+                s.ghost_recv.size() == static_cast<std::size_t>(ranks) &&
+                s.global_particles == global_particles_ && s.fluid.id.size() == nf;
+    for (const auto* lists : {&s.ghost_send, &s.ghost_recv})
+      for (const auto& list : *lists)
+        for (const Index a : list) fits = fits && a >= 0 && static_cast<std::size_t>(a) < nf;
+    if (!fits)
+      throw Error(
+          "checkpoint does not fit this run: its pulp's slabs, particle count or ghost lists "
+          "are not this run's");
+  }
   if (s.fluid.size() != nf || s.wall_position.size() != nw || s.ff_start.size() != nf + 1 ||
       s.fw_start.size() != nf + 1 || s.wf_start.size() != nw + 1 || s.shift.size() != nf ||
       s.fluid_at_build.size() != nf || s.wall_at_build.size() != nw)
@@ -1141,6 +1168,12 @@ void SphSystem::restore(SphState s) {
   wall_work_J_ = s.wall_work_J;
   wall_power_W_ = s.wall_power_W;
   initial_mechanical_J_ = s.initial_mechanical_J;
+  if (comm_) {
+    owned_ = std::move(s.owned);
+    owned_count_ = static_cast<std::size_t>(std::count(owned_.begin(), owned_.end(), 1));
+    ghost_send_ = std::move(s.ghost_send);
+    ghost_recv_ = std::move(s.ghost_recv);
+  }
   // The bins serve probes and the next rebuild; bin the restored positions as they were built.
   bins_.build(fluid_at_build_, {});
   book_loads();

@@ -58,6 +58,15 @@ struct SphState {
   std::vector<WallGuardLoad> guard;
   long long steps = 0, rebuilds = 0, wall_corrections = 0, density_holds = 0;
   double wall_work_J = 0.0, wall_power_W = 0.0, initial_mechanical_J = 0.0;
+  // Over ranks (SphSystem::distribute): the slabs, and the ownership and ghost traffic of the
+  // particles held here (fluid and every per-particle array above hold this rank's own particles
+  // and its ghosts). One rank: ranks is 1 and the rest is empty.
+  int ranks = 1;
+  int axis = 2;
+  std::vector<double> slab_cuts_m;
+  std::vector<std::uint8_t> owned;
+  std::vector<std::vector<Index>> ghost_send, ghost_recv;
+  std::uint64_t global_particles = 0;
 };
 
 // A surface that is a sphere (a ball): the no-penetration condition measures the distance to it
@@ -94,10 +103,11 @@ class SphSystem {
   // global_particles; surface_loads() is the whole fluid's load, node_forces_N() and
   // last_wall_corrections(), wall_corrections() and density_holds() this rank's share (of the
   // fluid it owns; summed over ranks they are the whole fluid's). fluid() holds owned particles and
-  // ghosts (is_owned); gather_fluid collects the owned ones. There are no checkpoints of a
-  // distributed fluid yet (state and restore refuse it).
+  // ghosts (is_owned); gather_fluid collects the owned ones. Checkpoints (state, restore) are a
+  // rank's own, restored on the same ranks and slabs.
   void distribute(const Comm& comm, Slabs slabs, int axis = 2);
   bool distributed() const { return comm_ != nullptr; }
+  const Comm* comm() const { return comm_; }  // null when not distributed
   bool is_owned(std::size_t a) const { return !comm_ || owned_[a] != 0; }
   std::size_t owned_count() const { return comm_ ? owned_count_ : fluid_.size(); }
   std::size_t global_particles() const;
