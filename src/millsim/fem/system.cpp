@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -222,10 +223,11 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
     for (Index n : f.nodes) {
       if (n < 0) continue;
       if (std::abs(mesh_.nodes_m[n][2] - z) > 1e-9 * (1.0 + std::abs(z)))
-        throw Error(fmt::format("the structure mesh's face set \"{}\" has a face off a plane "
-                                "normal to the axis (node {} at z = {} m, node {} at z = {} m): "
-                                "a symmetry plane must be z = const",
-                                kAxialSymmetrySet, f.nodes[0], z, n, mesh_.nodes_m[n][2]));
+        throw Error(
+            fmt::format("the structure mesh's face set \"{}\" has a face off a plane "
+                        "normal to the axis (node {} at z = {} m, node {} at z = {} m): "
+                        "a symmetry plane must be z = const",
+                        kAxialSymmetrySet, f.nodes[0], z, n, mesh_.nodes_m[n][2]));
       axial_fixed_[n] = 1;
     }
   }
@@ -353,7 +355,10 @@ double FeSystem::von_mises_Pa(std::size_t e) const {
 
 void FeSystem::compute_forces() {
   const std::size_t nh = mesh_.hexes.size(), nt = mesh_.tets.size();
-  parallel_for(nh + nt, [&](std::size_t e) {
+  // Over ranks, this rank's elements only.
+  const std::size_t count = comm_ ? owned_elements_.size() : nh + nt;
+  parallel_for(count, [&](std::size_t k) {
+    const std::size_t e = comm_ ? static_cast<std::size_t>(owned_elements_[k]) : k;
     ElementState s;
     const Material& mat = material_[material_of_[e]];
     if (e < nh) {
@@ -389,14 +394,19 @@ void FeSystem::compute_forces() {
   });
   // An inverted element's forces are meaningless: stop before they are used.
   for (std::size_t e = 0; e < nh + nt; ++e)
-    if (!(elem_det_[e] > 0.0)) {
+    if (owns_element(e) && !(elem_det_[e] > 0.0)) {
       throw InstabilityError(fmt::format(
           "structure element {} ({}) inverted at t = {:.6g} s (det F = {:.3g}): the structure "
           "deformed beyond what its mesh can follow; lower structure.dt_fraction, refine the mesh "
           "(structure.element_size_m) or check the loads and the material",
           e, region_text(region(e), lifter(e)), time_s_, elem_det_[e]));
     }
-  parallel_for(x_.size(), [&](std::size_t n) {
+  // Over ranks the other ranks' corner forces on this rank's nodes arrive in their slots: each
+  // node then sums its slots in the same order as on one rank.
+  if (comm_) send_slot_forces();
+  const std::size_t nodes = comm_ ? owned_nodes_.size() : x_.size();
+  parallel_for(nodes, [&](std::size_t k) {
+    const std::size_t n = comm_ ? static_cast<std::size_t>(owned_nodes_[k]) : k;
     Vec3 f = Vec3::Zero();
     for (Index s = node_slot_start_[n]; s < node_slot_start_[n + 1]; ++s)
       f += slot_force_[node_slots_[s]];
@@ -409,8 +419,13 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   const std::size_t nn = x_.size();
   // Coupling forces on the contact surface join the external forces (gravity, applied loads).
   surface_load_.assign(nn, Vec3::Zero());
-  for (std::size_t i = 0; i < surface_node_.size(); ++i)
+  for (std::size_t i = 0; i < surface_node_.size(); ++i) {
+    // Over ranks a coupling's load on another rank's node would have to travel to it; the
+    // couplings are not spread yet (sim::Simulation refuses the structure over ranks).
+    if (comm_ && !node_owned_[surface_node_[i]] && surface_.forces_N[i] != Vec3::Zero())
+      throw Error("FE over ranks: a coupling load on a node of another rank (not supported yet)");
     surface_load_[surface_node_[i]] += surface_.forces_N[i];
+  }
   surface_.clear_forces();
 
   const Mat3 R_next = rotation_z(angle_next_rad);
@@ -418,7 +433,14 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   x_new_.resize(nn);
   v_new_.resize(nn);
   work_.resize(nn);
-  parallel_for(nn, [&](std::size_t n) {
+  if (comm_) {
+    // The other ranks' nodes keep what this rank last had of them (renewed below, where needed).
+    x_new_ = x_;
+    v_new_ = v_;
+  }
+  const std::size_t nodes = comm_ ? owned_nodes_.size() : nn;
+  parallel_for(nodes, [&](std::size_t k) {
+    const std::size_t n = comm_ ? static_cast<std::size_t>(owned_nodes_[k]) : k;
     const Vec3 f_ext = mass_[n] * settings_.gravity_m_s2 + applied_load_N[n] + surface_load_[n];
     NodeWork& w = work_[n];
     w = NodeWork{};
@@ -451,6 +473,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   double torque = 0.0, drive_work = 0.0, external_work = 0.0, mass_damping = 0.0;
   double coupling_work = 0.0;
   for (std::size_t n = 0; n < nn; ++n) {
+    if (!owns_node(n)) continue;
     const NodeWork& w = work_[n];
     if (!w.finite)
       throw InstabilityError(fmt::format(
@@ -462,13 +485,28 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
     mass_damping += w.mass_damping_J;
   }
   for (Index n : driven_nodes_) {
+    if (!owns_node(static_cast<std::size_t>(n))) continue;
     const Vec3& r = work_[n].reaction;
     force += r;
     torque += x_[n].x() * r.y() - x_[n].y() * r.x();
     drive_work += work_[n].drive_J;
   }
   double damping = 0.0;
-  for (double w : elem_damping_W_) damping += w;
+  for (std::size_t e = 0; e < elem_damping_W_.size(); ++e)
+    if (owns_element(e)) damping += elem_damping_W_[e];
+  if (comm_) {
+    std::vector<double>& sums = reduce_buffer_;
+    sums.assign({force[0], force[1], force[2], torque, drive_work, external_work, coupling_work,
+                 mass_damping, damping});
+    comm_->sum(sums);
+    force = Vec3(sums[0], sums[1], sums[2]);
+    torque = sums[3];
+    drive_work = sums[4];
+    external_work = sums[5];
+    coupling_work = sums[6];
+    mass_damping = sums[7];
+    damping = sums[8];
+  }
   drive_force_ = force;
   drive_torque_ = torque;
   energy_.drive_work_J += drive_work;
@@ -478,6 +516,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
 
   x_.swap(x_new_);
   v_.swap(v_new_);
+  if (comm_) send_node_states();
   time_s_ += dt_s;
   ++steps_;
   if (settings_.check_interval_steps > 0 &&
@@ -493,6 +532,7 @@ double FeSystem::check_deformed_time_step(double dt_s) const {
   double dt_min = std::numeric_limits<double>::infinity();
   std::size_t worst = 0;
   for (std::size_t e = 0; e < element_count(); ++e) {
+    if (!owns_element(e)) continue;
     double l = 0.0;
     if (e < nh) {
       std::array<Vec3, 8> x;
@@ -510,6 +550,14 @@ double FeSystem::check_deformed_time_step(double dt_s) const {
       worst = e;
     }
   }
+  // Over ranks every rank stops at the same step; the rank of the worst element names it.
+  const double local_min = dt_min;
+  if (comm_) dt_min = comm_->min(dt_min);
+  if (dt_s > dt_min && local_min > dt_min)
+    throw InstabilityError(fmt::format(
+        "the structure time step {:.4g} s exceeds the stability limit {:.4g} s of a deformed "
+        "element of another rank at t = {:.6g} s: lower structure.dt_fraction",
+        dt_s, dt_min, time_s_));
   if (dt_s > dt_min)
     throw InstabilityError(fmt::format(
         "the structure time step {:.4g} s exceeds the stability limit {:.4g} s of deformed "
@@ -532,11 +580,22 @@ void FeSystem::sync_surface() {
 FeEnergy FeSystem::energy() const {
   FeEnergy e = energy_;
   e.kinetic_J = 0.0;
-  for (std::size_t n = 0; n < x_.size(); ++n) e.kinetic_J += 0.5 * mass_[n] * v_[n].squaredNorm();
+  for (std::size_t n = 0; n < x_.size(); ++n)
+    if (owns_node(n)) e.kinetic_J += 0.5 * mass_[n] * v_[n].squaredNorm();
   e.strain_J = 0.0;
-  for (double w : elem_strain_J_) e.strain_J += w;
   e.hourglass_J = 0.0;
-  for (double w : elem_hourglass_J_) e.hourglass_J += w;
+  for (std::size_t k = 0; k < elem_strain_J_.size(); ++k)
+    if (owns_element(k)) {
+      e.strain_J += elem_strain_J_[k];
+      e.hourglass_J += elem_hourglass_J_[k];
+    }
+  if (comm_) {
+    std::array<double, 3> sums = {e.kinetic_J, e.strain_J, e.hourglass_J};
+    comm_->sum(sums);
+    e.kinetic_J = sums[0];
+    e.strain_J = sums[1];
+    e.hourglass_J = sums[2];
+  }
   return e;
 }
 

@@ -3,8 +3,11 @@
 // the drive torque, and the free surface exported for the couplings.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
+#include "millsim/core/comm.hpp"
+#include "millsim/core/slabs.hpp"
 #include "millsim/core/types.hpp"
 #include "millsim/fem/element.hpp"
 #include "millsim/fem/material.hpp"
@@ -54,6 +57,25 @@ class FeSystem {
 
   // Places the structure at the drive angle, moving rigidly at omega about +z (at rest when 0).
   void initialise(double angle_rad, double omega_rad_s);
+
+  // Over several ranks (DESIGN.md §8; fem/distribute.cpp), called by every rank with the same
+  // mesh: rank r computes the elements whose reference centroid lies in its slab along `axis` and
+  // integrates the nodes whose reference coordinate does. An element that straddles a cut is
+  // computed by one rank; the forces its corners put on another rank's nodes go there each step,
+  // slot by slot, and every node sums its slots in the one-rank order, so the motion is one
+  // rank's bit for bit. After each step a node's owner sends its new state to every rank that
+  // computes an element on it or holds it within halo_m of its slab (the contact surface there
+  // is current for the couplings). Every rank keeps the whole mesh; the other nodes' state is
+  // stale. Over ranks these are collective and of the whole structure: energy(),
+  // drive_force_N(), drive_torque_Nm() (after a step), gather_positions(); applied_load_N is
+  // applied by a node's owner. `comm` must outlive the system.
+  void distribute(const Comm& comm, Slabs slabs, int axis = 2, double halo_m = 0.0);
+  bool distributed() const { return comm_ != nullptr; }
+  bool owns_node(std::size_t n) const { return !comm_ || node_owned_[n] != 0; }
+  bool owns_element(std::size_t e) const { return !comm_ || element_owned_[e] != 0; }
+  // Every node's current position, from its owner, on every rank (collective).
+  std::vector<Vec3> gather_positions() const;
+  std::vector<Vec3> gather_velocities() const;
 
   // The step the structure needs: dt_fraction of the smallest element's guaranteed stable step
   // 2 / omega_max in the reference configuration (element_max_frequency_rad_s), reduced for
@@ -124,6 +146,11 @@ class FeSystem {
 
  private:
   void compute_forces();  // f_int_ and element states at x_, v_
+  // Over ranks: the slot forces of other ranks' nodes to their owners; the owners' new node
+  // states to the ranks that need them.
+  void send_slot_forces();
+  void send_node_states();
+  std::vector<Vec3> gather_nodes(const std::vector<Vec3>& values) const;
   void sync_surface();
   double check_deformed_time_step(double dt_s) const;
 
@@ -170,6 +197,17 @@ class FeSystem {
   Vec3 drive_force_ = Vec3::Zero();
   double drive_torque_ = 0.0;
   FeEnergy energy_;
+  // Distribution over ranks (none: comm_ is null; every node and element is this rank's).
+  const Comm* comm_ = nullptr;
+  Slabs slabs_;
+  std::vector<std::uint8_t> node_owned_, element_owned_;
+  std::vector<Index> owned_elements_, owned_nodes_;
+  // Per rank: the slots this rank sends it (its elements' corners on that rank's nodes) and the
+  // slots received from it, ascending; the owned nodes whose state it gets, and the nodes whose
+  // state comes from it.
+  std::vector<std::vector<Index>> slot_send_, slot_recv_, node_send_, node_recv_;
+  std::vector<Bytes> out_, in_;  // kept from step to step
+  std::vector<double> reduce_buffer_;
 };
 
 // Boundary faces of a mesh (faces of exactly one element), oriented out of the solid.
