@@ -77,7 +77,9 @@ inline void expect_one_rank_structure(const Comm& comm, const FeRun& reference,
   for (std::size_t n = 0; n < b.fe->node_count(); ++n) owned_nodes += b.fe->owns_node(n);
   for (std::size_t e = 0; e < b.fe->element_count(); ++e) owned_elements += b.fe->owns_element(e);
   EXPECT_GT(owned_nodes, 0u);
-  EXPECT_LT(owned_nodes, b.fe->node_count());
+  if (comm.size() > 1) {
+    EXPECT_LT(owned_nodes, b.fe->node_count());
+  }
   EXPECT_EQ(comm.sum(static_cast<long long>(owned_nodes)),
             static_cast<long long>(b.fe->node_count()));
   EXPECT_EQ(comm.sum(static_cast<long long>(owned_elements)),
