@@ -806,8 +806,20 @@ def studies_section(page, studies_dirs, outcomes):
             plot_pulp_sweep(x, torque, power, xlabel, f"{name}: torque and power",
                             os.path.join(figdir, fig), logx)
             page.figure(fig, f"{name}: mean torque and net power against {xlabel}")
-        word = trend_word([(a, b) for a, b in zip(x, torque) if a is not None and b is not None])
-        page.add(f"The mean torque {word} with {key} (observed; no gate).", "")
+        pts = [(a, b) for a, b in zip(x, torque) if a is not None and b is not None]
+        spread = ""
+        if len(pts) >= 2:
+            ys = [b for _, b in pts]
+            lo, hi = min(ys), max(ys)
+            spread = (f" The means of the cases run differ by {hi - lo:.3g} N m "
+                      f"({100.0 * (hi - lo) / abs(lo):.2g} % of the smallest).")
+        if len(pts) < 3:
+            # Two means a fraction of the torque's spread apart are no trend.
+            word = f"not judged yet ({len(pts)} of {len(s['rows'])} cases completed)"
+            page.add(f"The trend of the mean torque with {key} is {word}.{spread}", "")
+        else:
+            word = trend_word(pts)
+            page.add(f"The mean torque {word} with {key} (observed; no gate).{spread}", "")
         outcomes.append((name, "run", f"torque {word}"))
         case_table(page, rows, [(key, key), ("torque_mean_Nm", "torque (N m)"),
                                 ("torque_std_Nm", "torque std (N m)"),
