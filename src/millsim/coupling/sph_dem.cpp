@@ -208,20 +208,25 @@ void SphDemCoupling::gather(const sph::SphSystem& sph, const dem::Balls& balls) 
   }
 }
 
+// Kicks ball k of `balls` by the loads of ball b over the two intervals; returns the kinetic
+// energy it gained.
+double SphDemCoupling::kick_ball(dem::Balls& balls, std::size_t k, std::size_t b, double pair_dt_s,
+                                 double correction_dt_s) const {
+  const Vec3 impulse = pair_dt_s * pair_[b].force_N + correction_dt_s * correction_[b].force_N;
+  const Vec3 angular = pair_dt_s * pair_[b].torque_Nm + correction_dt_s * correction_[b].torque_Nm;
+  const double m = balls.mass_kg[k], I = balls.inertia_kg_m2[k];
+  Vec3& v = balls.velocity_m_s[k];
+  Vec3& w = balls.omega_rad_s[k];
+  const double before = 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm();
+  v += impulse / m;
+  w += angular / I;
+  return 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm() - before;
+}
+
 void SphDemCoupling::kick(dem::Balls& balls, double pair_dt_s, double correction_dt_s) {
   double work = 0.0;
-  for (std::size_t b = 0; b < surfaces_.size(); ++b) {
-    const Vec3 impulse = pair_dt_s * pair_[b].force_N + correction_dt_s * correction_[b].force_N;
-    const Vec3 angular =
-        pair_dt_s * pair_[b].torque_Nm + correction_dt_s * correction_[b].torque_Nm;
-    const double m = balls.mass_kg[b], I = balls.inertia_kg_m2[b];
-    Vec3& v = balls.velocity_m_s[b];
-    Vec3& w = balls.omega_rad_s[b];
-    const double before = 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm();
-    v += impulse / m;
-    w += angular / I;
-    work += 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm() - before;
-  }
+  for (std::size_t b = 0; b < surfaces_.size(); ++b)
+    work += kick_ball(balls, b, b, pair_dt_s, correction_dt_s);
   work_on_balls_J_ += work;
 }
 
@@ -254,16 +259,8 @@ void SphDemCoupling::kick_held(dem::Balls& held, const std::vector<Index>& globa
   for (std::size_t k = 0; k < held.size(); ++k) {
     const auto b = static_cast<std::size_t>(global_id[k]);
     if (b >= pair_.size()) throw Error("SPH-DEM coupling: a held ball is not of the charge");
-    const Vec3 impulse = pair_dt_s * pair_[b].force_N + correction_dt_s * correction_[b].force_N;
-    const Vec3 angular =
-        pair_dt_s * pair_[b].torque_Nm + correction_dt_s * correction_[b].torque_Nm;
-    const double m = held.mass_kg[k], I = held.inertia_kg_m2[k];
-    Vec3& v = held.velocity_m_s[k];
-    Vec3& w = held.omega_rad_s[k];
-    const double before = 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm();
-    v += impulse / m;
-    w += angular / I;
-    if (owned[k]) work += 0.5 * m * v.squaredNorm() + 0.5 * I * w.squaredNorm() - before;
+    const double gained = kick_ball(held, k, b, pair_dt_s, correction_dt_s);
+    if (owned[k]) work += gained;
   }
   work_on_balls_J_ += comm.sum(work);
 }

@@ -116,6 +116,9 @@ class SphDemCoupling {
   std::vector<geometry::Surface> surfaces_;
   sph::WallParticles walls_;
   std::vector<BallLoad> pair_, correction_;
+  double kick_ball(dem::Balls& balls, std::size_t k, std::size_t b, double pair_dt_s,
+                   double correction_dt_s) const;
+
   double max_radius_m_ = 0.0;
   double work_on_balls_J_ = 0.0;
   std::vector<double> reduce_buffer_;  // sum_loads, kept between steps
