@@ -3,8 +3,7 @@
 # bit, so the torque series, the mean torque, the charge shape and the collision counts agree to
 # round-off (sums over balls in another order); the ball count is conserved; rank 0 writes one
 # set of files and nothing of the other rank is left. The wet mill (pulp and balls) likewise, to
-# round-off that the charge amplifies. Scenarios with an FE structure (not spread yet) are refused
-# with a clear error on every rank.
+# round-off that the charge amplifies, and the mill with the FE structure too.
 set -u
 bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -184,14 +183,46 @@ for k in ["torque_mean_Nm", "pulp_energy_J", "pulp_wall_corrections", "pulp_work
     assert a[k] == b[k], (k, a[k], b[k])
 PY
 
-# Not spread yet: the FE structure is refused with the key and what to do, exit code 2, and
-# nothing written.
-mpi run "$src/cases/sala/dry-elastic.toml" --out "$tmp/fe" --quiet > "$tmp/fe.out" 2> "$tmp/fe.err"
-code=$?
-[[ $code -eq 2 ]] || fail "FE structure on 2 ranks: exit code $code, expected 2"
-grep -q 'structure.model = "fe": expected a scenario without FE structure on 2 ranks' "$tmp/fe.err" ||
-  fail "FE structure on 2 ranks: message: $(cat "$tmp/fe.err")"
-[[ -e "$tmp/fe/summary.json" ]] && fail "FE structure on 2 ranks: wrote a summary"
+# The mill with the FE structure (balls on the lining and lifters, DEM-FEM): the loads a node of
+# the structure gets from the contacts of two ranks are summed in another order than one rank sums
+# them, so the run departs from one rank's by round-off, which the settling charge amplifies.
+# While the charge falls onto the lining (to 0.07 s) the torque series agree to 1e-9 relative;
+# every ball is owned once; the structure's frames hold every node and element; the probes' rows
+# come from the nodes' and elements' owners (the same as one rank's at the start).
+fe_case="$src/cases/sala/dry-elastic.toml"
+fe_short=(--set drive.start_time_s=0.05 --set drive.ramp_time_s=0.02 --set analysis.settling_time_s=0.08)
+"$bin" run "$fe_case" --out "$tmp/fe1" --end-time 0.12 "${short[@]}" "${fe_short[@]}" > /dev/null 2> "$tmp/fe1.err" ||
+  fail "FE structure, 1 rank: $(cat "$tmp/fe1.err")"
+mpi run "$fe_case" --out "$tmp/fe2" --end-time 0.12 "${short[@]}" "${fe_short[@]}" > /dev/null 2> "$tmp/fe2.err" ||
+  fail "FE structure, 2 ranks: $(cat "$tmp/fe2.err")"
+/usr/bin/python3 - "$tmp/fe1" "$tmp/fe2" <<'PY' || fail "FE structure: 2 ranks differ from 1"
+import csv, json, os, re, sys
+one, two = sys.argv[1], sys.argv[2]
+a = json.load(open(os.path.join(one, "summary.json")))
+b = json.load(open(os.path.join(two, "summary.json")))
+assert b["ranks"] == 2 and b["completed"] is True
+assert sum(b["rank_balls"]) == b["balls"] == a["balls"], (b["rank_balls"], b["balls"])
+assert min(b["rank_balls"]) > 0, b["rank_balls"]
+assert b["fe_elements"] == a["fe_elements"] and b["steps"] == a["steps"]
+ta = list(csv.reader(open(os.path.join(one, "torque.csv"))))[1:]
+tb = list(csv.reader(open(os.path.join(two, "torque.csv"))))[1:]
+assert len(ta) == len(tb) > 10
+early = [(float(x[2]), float(y[2])) for x, y in zip(ta, tb) if float(x[0]) <= 0.07]
+assert len(early) >= 7
+for x, y in early:
+    assert abs(x - y) <= 1e-9 * abs(x) + 1e-12, (x, y)
+pa = list(csv.reader(open(os.path.join(one, "probes.csv"))))
+pb = list(csv.reader(open(os.path.join(two, "probes.csv"))))
+assert pa[0] == pb[0] and len(pa) == len(pb) > 2
+for x, y in zip(pa[1][1:], pb[1][1:]):  # the first sub-step after t = 0
+    assert abs(float(x) - float(y)) <= 1e-9 * abs(float(x)) + 1e-15, (x, y)
+pvd = open(os.path.join(two, "series.pvd")).read()
+frames = [f for f in re.findall(r'file="([^"]+)"', pvd) if "structure_" in f]
+assert frames, pvd
+vtu = open(os.path.join(two, frames[-1]), "rb").read(4096).decode("latin-1")
+m = re.search(r'NumberOfPoints="(\d+)" NumberOfCells="(\d+)"', vtu)
+assert m and int(m.group(1)) == a["fe_nodes"] and int(m.group(2)) == a["fe_elements"], m
+PY
 # Commands that are not spread are refused, not run twice into the same files.
 mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"
 code=$?

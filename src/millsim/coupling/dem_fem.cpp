@@ -57,20 +57,137 @@ DemFemContact::DemFemContact(std::vector<dem::PairLaw> laws, std::vector<std::ui
     if (l >= laws_.size()) throw Error("DEM-FEM contact: a triangle names no contact law");
   for (const dem::PairLaw& law : laws_) weights_.push_back(dem::stability_weights(law));
   allowance_m_ = kGridAllowanceFraction * max_radius_m_;
-  for (int buf = 0; buf < 2; ++buf) {
-    slots_[buf].resize(balls);
-    count_[buf].assign(balls, 0);
-  }
-  elastic_.assign(balls, 0.0);
-  overlap_ratio_.assign(balls, 0.0);
-  omega2_.assign(balls, 0.0);
-  work_scratch_.assign(balls, 0.0);
-  dissipated_normal_.assign(balls, 0.0);
-  dissipated_tangential_.assign(balls, 0.0);
-  dissipated_rolling_.assign(balls, 0.0);
+  resize_per_ball(balls);
   grid_mesh_.name = surface.name;
   grid_mesh_.triangles = triangles_;
   rebuild_grid(surface.nodes_m);
+}
+
+void DemFemContact::resize_per_ball(std::size_t n) {
+  for (int buf = 0; buf < 2; ++buf) {
+    slots_[buf].assign(n, {});
+    count_[buf].assign(n, 0);
+  }
+  for (auto* v : {&elastic_, &overlap_ratio_, &omega2_, &work_scratch_, &dissipated_normal_,
+                  &dissipated_tangential_, &dissipated_rolling_})
+    v->assign(n, 0.0);
+}
+
+void DemFemContact::distribute(const Comm& comm) {
+  if (comm_) throw Error("DEM-FEM contact: already distributed");
+  comm_ = &comm;
+}
+
+void DemFemContact::follow(const dem::DemSystem& dem) {
+  if (!comm_ || !dem.distributed()) return;
+  const std::size_t n = dem.balls().size();
+  std::vector<Index> gid(n);
+  std::vector<std::uint8_t> owned(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    gid[b] = dem.global_id(b);
+    owned[b] = dem.is_owned(b) ? 1 : 0;
+  }
+  const int me = comm_->rank();
+  // Balls change rank, and ghosts come and go, only at the DEM's neighbour-list rebuilds, which
+  // every rank makes at the same step.
+  if (dem.neighbour_rebuilds() == followed_rebuilds_) {
+    if (gid != gid_ || owned != owned_)
+      throw Error(fmt::format(
+          "DEM-FEM contact rank {}: the DEM's balls changed without a neighbour-list rebuild", me));
+    return;
+  }
+  followed_rebuilds_ = dem.neighbour_rebuilds();
+  if (!following_) {  // the first call: the contact is as built, without contacts
+    following_ = true;
+    resize_per_ball(n);
+    gid_ = std::move(gid);
+    owned_ = std::move(owned);
+    return;
+  }
+  const auto index_of = [&](Index g) -> std::ptrdiff_t {
+    const auto it = std::lower_bound(gid.begin(), gid.end(), g);
+    return it != gid.end() && *it == g ? it - gid.begin() : -1;
+  };
+  const int cur = buffer_;
+  std::vector<std::array<DemFemSlot, kMaxContacts>> slots(n);
+  std::vector<std::uint8_t> count(n, 0), filled(n, 0);
+  std::vector<double> elastic(n, 0.0), normal(n, 0.0), tangential(n, 0.0), rolling(n, 0.0);
+  // Balls owned here before stay, or leave with their state for every other rank to pick up
+  // (the new owner is the one that owns the ball now and did not before).
+  Bytes leaving;
+  for (std::size_t b = 0; b < gid_.size(); ++b) {
+    if (!owned_[b]) continue;
+    const std::ptrdiff_t k = index_of(gid_[b]);
+    if (k >= 0 && owned[static_cast<std::size_t>(k)]) {
+      const auto j = static_cast<std::size_t>(k);
+      slots[j] = slots_[cur][b];
+      count[j] = count_[cur][b];
+      elastic[j] = elastic_[b];
+      normal[j] = dissipated_normal_[b];
+      tangential[j] = dissipated_tangential_[b];
+      rolling[j] = dissipated_rolling_[b];
+      filled[j] = 1;
+      continue;
+    }
+    put_bits(leaving, gid_[b]);
+    put_bits(leaving, count_[cur][b]);
+    for (int c = 0; c < count_[cur][b]; ++c) put_bits(leaving, slots_[cur][b][c]);
+    for (double x :
+         {elastic_[b], dissipated_normal_[b], dissipated_tangential_[b], dissipated_rolling_[b]})
+      put_bits(leaving, x);
+  }
+  const std::vector<Bytes> to(static_cast<std::size_t>(comm_->size()), leaving);
+  std::vector<Bytes> from;
+  comm_->exchange(to, from);
+  for (int r = 0; r < comm_->size(); ++r) {
+    if (r == me) continue;
+    BitReader rd(from[static_cast<std::size_t>(r)]);
+    while (!rd.done()) {
+      const auto g = rd.get<Index>();
+      const auto c = rd.get<std::uint8_t>();
+      if (c > kMaxContacts)
+        throw Error(fmt::format("DEM-FEM contact rank {}: {} contacts of ball {} from rank {}", me,
+                                c, g, r));
+      std::array<DemFemSlot, kMaxContacts> sl{};
+      for (int i = 0; i < c; ++i) rd.get(sl[static_cast<std::size_t>(i)]);
+      double e[4];
+      for (double& x : e) rd.get(x);
+      const std::ptrdiff_t k = index_of(g);
+      if (k < 0 || !owned[static_cast<std::size_t>(k)]) continue;  // another rank's now
+      const auto j = static_cast<std::size_t>(k);
+      if (filled[j])
+        throw Error(fmt::format("DEM-FEM contact rank {}: two contact states for ball {}", me, g));
+      slots[j] = sl;
+      count[j] = c;
+      elastic[j] = e[0];
+      normal[j] = e[1];
+      tangential[j] = e[2];
+      rolling[j] = e[3];
+      filled[j] = 1;
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j)
+    if (owned[j] && !filled[j])
+      throw Error(fmt::format(
+          "DEM-FEM contact rank {}: ball {} came to this rank without its contact state", me,
+          gid[j]));
+  resize_per_ball(n);
+  slots_[cur] = std::move(slots);
+  count_[cur] = std::move(count);
+  elastic_ = std::move(elastic);
+  dissipated_normal_ = std::move(normal);
+  dissipated_tangential_ = std::move(tangential);
+  dissipated_rolling_ = std::move(rolling);
+  gid_ = std::move(gid);
+  owned_ = std::move(owned);
+}
+
+void DemFemContact::evaluate(const dem::DemSystem& dem, geometry::Surface& surface,
+                             double frame_angle_rad, double frame_omega_rad_s, double dt_s,
+                             std::vector<Vec3>& ball_force_N, std::vector<Vec3>& ball_torque_Nm) {
+  follow(dem);
+  evaluate(dem.balls(), surface, frame_angle_rad, frame_omega_rad_s, dt_s, ball_force_N,
+           ball_torque_Nm);
 }
 
 void DemFemContact::rebuild_grid(const std::vector<Vec3>& body_nodes) {
@@ -116,9 +233,17 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
   ball_force_N.resize(n);
   ball_torque_Nm.resize(n);
   const Vec3 omega_frame = frame_omega_rad_s * Vec3::UnitZ();
+  if (comm_ && !owned_.empty() && owned_.size() != n)
+    throw Error(fmt::format("DEM-FEM contact rank {}: {} balls, the contact follows {}",
+                            comm_->rank(), n, owned_.size()));
   parallel_for(n, [&](std::size_t b) {
     ball_force_N[b].setZero();
     ball_torque_Nm[b].setZero();
+    if (!owned_.empty() && !owned_[b]) {  // a ghost: its owner evaluates it
+      count_[buffer_][b] = 0;
+      elastic_[b] = overlap_ratio_[b] = omega2_[b] = 0.0;
+      return;
+    }
     ball_contacts(b, balls, surface, rot, omega_frame, dt_s);
     const auto& slots = slots_[buffer_][b];
     for (int c = 0; c < count_[buffer_][b]; ++c) {
@@ -132,6 +257,7 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
   reapply_loads(surface);
   max_overlap_fraction_ = 0.0;
   for (double r : overlap_ratio_) max_overlap_fraction_ = std::max(max_overlap_fraction_, r);
+  if (comm_) max_overlap_fraction_ = comm_->max(max_overlap_fraction_);
 
   // Stops with a diagnosis, in ball order, as DemSystem does for its own contacts.
   const double limit = settings_.stability_fraction * 2.0;
@@ -142,7 +268,8 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
           "overlap beyond the safe fraction: ball {} overlaps the FE structure surface by {:.3g} "
           "of its radius (limit contact.max_overlap_fraction = {}): the impact was too fast for "
           "the contact stiffness and time step; reduce contact.dt_fraction",
-          b, overlap_ratio_[b], settings_.max_overlap_fraction));
+          gid_.empty() ? static_cast<Index>(b) : gid_[b], overlap_ratio_[b],
+          settings_.max_overlap_fraction));
     if (!(dt_s * dt_s * omega2_[b] <= limit * limit)) {
       const double omega = std::sqrt(omega2_[b]);
       throw InstabilityError(fmt::format(
@@ -151,7 +278,8 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
           "run "
           "stops above {} of that and dt is {:.4g} s: raise contact.reference_speed_m_s or reduce "
           "contact.dt_fraction",
-          b, omega, 2.0 / omega, settings_.stability_fraction, dt_s));
+          gid_.empty() ? static_cast<Index>(b) : gid_[b], omega, 2.0 / omega,
+          settings_.stability_fraction, dt_s));
     }
   }
 }
@@ -182,6 +310,14 @@ void DemFemContact::reapply_loads(geometry::Surface& surface) {
       for (int k = 0; k < 3; ++k)
         surface.forces_N[s.nodes[k]] += -s.weights[k] * s.force_N + couple[k];
     }
+  }
+  if (comm_) {
+    std::array<double, 5> sums = {static_cast<double>(contacts), torque, force[0], force[1],
+                                  force[2]};
+    comm_->sum(sums);
+    contacts = static_cast<std::size_t>(std::llround(sums[0]));
+    torque = sums[1];
+    force = Vec3(sums[2], sums[3], sums[4]);
   }
   contacts_ = contacts;
   drive_torque_Nm_ = torque;
@@ -304,6 +440,12 @@ DemFemEnergy DemFemContact::energy() const {
     e.dissipated_rolling_J += dissipated_rolling_[b];
   }
   e.work_on_balls_J = work_on_balls_J_;
+  if (comm_) {
+    std::array<double, 5> sums = {e.elastic_J, e.dissipated_normal_J, e.dissipated_tangential_J,
+                                  e.dissipated_rolling_J, e.work_on_balls_J};
+    comm_->sum(sums);
+    e = {sums[0], sums[1], sums[2], sums[3], sums[4]};
+  }
   return e;
 }
 
@@ -319,11 +461,26 @@ DemFemState DemFemContact::state() const {
   s.dissipated_tangential = dissipated_tangential_;
   s.dissipated_rolling = dissipated_rolling_;
   s.work_on_balls_J = work_on_balls_J_;
+  s.gid = gid_;
+  s.owned = owned_;
   return s;
 }
 
 void DemFemContact::restore(DemFemState s) {
-  const std::size_t n = count_[buffer_].size();
+  // Over ranks the state is this rank's at the checkpoint (its balls then; the next evaluation
+  // follows the DEM from there).
+  const std::size_t n = comm_ ? s.count.size() : count_[buffer_].size();
+  if (comm_ != nullptr ? (s.gid.size() != n || s.owned.size() != n) : !s.gid.empty())
+    throw Error(
+        "the checkpoint does not belong to this run: its DEM-FEM contacts were spread over "
+        "another number of ranks");
+  if (comm_) {
+    resize_per_ball(n);
+    gid_ = std::move(s.gid);
+    owned_ = std::move(s.owned);
+    followed_rebuilds_ = -1;
+    following_ = true;
+  }
   if (s.count.size() != n || s.slots.size() != n * kMaxContacts ||
       s.dissipated_normal.size() != n || s.dissipated_tangential.size() != n ||
       s.dissipated_rolling.size() != n || s.elastic.size() != n)

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "millsim/core/comm.hpp"
 #include "millsim/core/types.hpp"
 #include "millsim/dem/balls.hpp"
 #include "millsim/dem/contact_law.hpp"
@@ -47,7 +48,11 @@ struct DemFemState {
   std::vector<DemFemSlot> slots;  // ball-major, kMaxContacts per ball
   std::vector<std::uint8_t> count;
   std::vector<double> elastic, dissipated_normal, dissipated_tangential, dissipated_rolling;
-  double work_on_balls_J = 0.0;
+  double work_on_balls_J = 0.0;  // over ranks: this rank's share
+  // Over ranks: the global numbers of the balls the arrays above are for (the DEM's, ascending),
+  // and which of them this rank owns. One rank: empty.
+  std::vector<Index> gid;
+  std::vector<std::uint8_t> owned;
 };
 
 class DemFemContact {
@@ -63,6 +68,21 @@ class DemFemContact {
   DemFemContact(const dem::PairLaw& law, const geometry::Surface& surface, std::size_t balls,
                 double max_radius_m, DemFemSettings settings = {})
       : DemFemContact(std::vector<dem::PairLaw>{law}, {}, surface, balls, max_radius_m, settings) {}
+
+  // Over the ranks of a distributed DemSystem (DESIGN.md sec. 8): each rank evaluates the
+  // contacts of the balls it owns (its ghosts get no force: their owners integrate them), books
+  // their reactions on the surface nodes as its share (the FE system sends them to the nodes'
+  // owners, fem::FeSystem::gather_surface_loads), and the contacts' history and energy ledgers
+  // travel with a ball that changes rank. Results (contacts, drive torque, force on the
+  // surface, largest overlap, energy()) are then over all ranks: evaluate(), reapply_loads()
+  // and energy() are collective. `comm` must outlive the contact.
+  void distribute(const Comm& comm);
+  // Contact forces of the DEM system's balls: evaluate(dem.balls(), ...) after following the
+  // DEM's distribution (the balls it holds, after a neighbour-list rebuild moved some between
+  // ranks). One rank: the same as the other form.
+  void evaluate(const dem::DemSystem& dem, geometry::Surface& surface, double frame_angle_rad,
+                double frame_omega_rad_s, double dt_s, std::vector<Vec3>& ball_force_N,
+                std::vector<Vec3>& ball_torque_Nm);
 
   // Contact forces between the balls and the surface at their current states. The surface's own
   // frame is turned by frame_angle_rad about +z at frame_omega_rad_s (the drive), which keeps
@@ -96,6 +116,10 @@ class DemFemContact {
 
  private:
   void rebuild_grid(const std::vector<Vec3>& body_nodes);
+  // Over ranks: the per-ball state rearranged to the balls the DEM holds now, with the states
+  // of balls that changed owner sent from the old owner to the new (collective).
+  void follow(const dem::DemSystem& dem);
+  void resize_per_ball(std::size_t n);
   void ball_contacts(std::size_t b, const dem::Balls& balls, const geometry::Surface& surface,
                      const Mat3& rot, const Vec3& omega_frame, double dt_s);
 
@@ -124,6 +148,13 @@ class DemFemContact {
   Vec3 force_on_surface_N_ = Vec3::Zero();
   double max_overlap_fraction_ = 0.0;
   std::vector<double> impacts_J_;
+
+  // Distribution over ranks (none: comm_ is null and every ball is evaluated).
+  const Comm* comm_ = nullptr;
+  std::vector<Index> gid_;            // global numbers of the balls the per-ball arrays hold
+  std::vector<std::uint8_t> owned_;   // 1: owned here (evaluated), 0: a ghost
+  long long followed_rebuilds_ = -1;  // the DEM's rebuild count when its balls were last followed
+  bool following_ = false;            // the per-ball arrays are for gid_ (false: as constructed)
 };
 
 // Nodal forces f_i on a triangle's nodes (positions p_i) with zero resultant whose moment is M:

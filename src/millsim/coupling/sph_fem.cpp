@@ -73,7 +73,8 @@ void SphFemCoupling::rigid_accelerations(double omega_rad_s, double omega_dot_ra
   }
 }
 
-void SphFemCoupling::gather(const sph::SphSystem& sph) {
+void SphFemCoupling::gather(const sph::SphSystem& sph,
+                            const std::function<void(std::vector<Vec3>&)>& route) {
   const auto& forces = sph.node_forces_N();
   if (surface_index_ < 0 || static_cast<std::size_t>(surface_index_) >= forces.size() ||
       forces[surface_index_].size() != held_N_.size())
@@ -81,6 +82,7 @@ void SphFemCoupling::gather(const sph::SphSystem& sph) {
                             "structure's copy",
                             surface_index_));
   held_N_ = forces[surface_index_];
+  if (route) route(held_N_);
 }
 
 void SphFemCoupling::apply_kick(geometry::Surface& structure, double kick_s, double dt_fe_s) {

@@ -38,6 +38,7 @@
 // balls nor the mill.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "millsim/core/types.hpp"
@@ -75,8 +76,12 @@ class SphFemCoupling {
   void place_wall(const geometry::Surface& structure, double angle_rad);
 
   // The fluid's load on the surface's nodes from the SPH system's last evaluation, held until
-  // the next gather.
-  void gather(const sph::SphSystem& sph);
+  // the next gather. Over ranks each rank's SPH system holds its own fluid's share of that load;
+  // route (when given) sends the shares to the structure nodes' owners
+  // (fem::FeSystem::gather_surface_loads), so that the held load, its kicks and their work are
+  // each node's owner's, and the sums over the ranks of work_on_structure_J(), total_force_N()
+  // and torque_z_Nm() are the whole load's.
+  void gather(const sph::SphSystem& sph, const std::function<void(std::vector<Vec3>&)>& route = {});
   const std::vector<Vec3>& held_load_N() const { return held_N_; }
   // The kick: adds (kick_s / dt_fe_s) times the held load to the structure surface's node
   // forces before the first FE step of an SPH step, and remembers the nodes' velocities there

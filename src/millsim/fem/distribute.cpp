@@ -91,6 +91,20 @@ void FeSystem::distribute(const Comm& comm, Slabs slabs, int axis, double halo_m
         node_recv_[static_cast<std::size_t>(r)].push_back(static_cast<Index>(n));
     }
   }
+  // A coupling's loads on the surface nodes a rank holds go to their owners (the node-state
+  // traffic's reverse).
+  surface_send_.assign(R, {});
+  surface_recv_.assign(R, {});
+  for (std::size_t i = 0; i < surface_node_.size(); ++i) {
+    const auto n = static_cast<std::size_t>(surface_node_[i]);
+    const int q = node_owner[n];
+    if (q != me && needs[static_cast<std::size_t>(me)][n])
+      surface_send_[static_cast<std::size_t>(q)].push_back(static_cast<Index>(i));
+    if (q == me)
+      for (int r = 0; r < ranks; ++r)
+        if (r != me && needs[static_cast<std::size_t>(r)][n])
+          surface_recv_[static_cast<std::size_t>(r)].push_back(static_cast<Index>(i));
+  }
   // Every element and node has one owner.
   const long long counts[2] = {static_cast<long long>(owned_elements_.size()),
                                static_cast<long long>(owned_nodes_.size())};
@@ -173,6 +187,44 @@ std::vector<Vec3> FeSystem::gather_nodes(const std::vector<Vec3>& values) const 
   if (seen != all.size())
     throw Error(fmt::format("FE gather: {} nodes from the ranks, of {}", seen, all.size()));
   return all;
+}
+
+void FeSystem::gather_surface_loads(std::vector<Vec3>& loads) const {
+  if (!comm_) return;
+  const int ranks = comm_->size(), me = comm_->rank();
+  if (loads.size() != surface_node_.size())
+    throw Error(fmt::format("FE rank {}: {} surface loads for {} surface nodes", me, loads.size(),
+                            surface_node_.size()));
+  out_.resize(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) {
+    Bytes& o = out_[static_cast<std::size_t>(r)];
+    o.clear();
+    if (r == me) continue;
+    for (const Index i : surface_send_[static_cast<std::size_t>(r)]) {
+      put_bits(o, loads[static_cast<std::size_t>(i)]);
+      loads[static_cast<std::size_t>(i)] = Vec3::Zero();
+    }
+  }
+  // What is left on another rank's node was not sent: the coupling reached a node out of reach.
+  for (std::size_t i = 0; i < loads.size(); ++i)
+    if (!node_owned_[surface_node_[i]] && loads[i] != Vec3::Zero())
+      throw Error(fmt::format(
+          "FE rank {}: a coupling load on structure node {}, which this rank neither owns nor "
+          "holds within its halo (the coupling reaches farther than the halo it was spread with)",
+          me, surface_node_[i]));
+  comm_->exchange(out_, in_);
+  for (int r = 0; r < ranks; ++r) {
+    if (r == me) continue;
+    BitReader rd(in_[static_cast<std::size_t>(r)]);
+    for (const Index i : surface_recv_[static_cast<std::size_t>(r)])
+      loads[static_cast<std::size_t>(i)] += rd.get<Vec3>();
+    if (!rd.done())
+      throw Error(fmt::format("FE rank {}: surface load message from rank {} too long", me, r));
+  }
+}
+
+std::vector<Vec3> FeSystem::gather_accelerations() const {
+  return gather_nodes(a_);
 }
 
 std::vector<Vec3> FeSystem::gather_positions() const {

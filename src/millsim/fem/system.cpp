@@ -420,10 +420,12 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
   // Coupling forces on the contact surface join the external forces (gravity, applied loads).
   surface_load_.assign(nn, Vec3::Zero());
   for (std::size_t i = 0; i < surface_node_.size(); ++i) {
-    // Over ranks a coupling's load on another rank's node would have to travel to it; the
-    // couplings are not spread yet (sim::Simulation refuses the structure over ranks).
+    // Over ranks the couplings' loads reach this rank's nodes through gather_surface_loads().
     if (comm_ && !node_owned_[surface_node_[i]] && surface_.forces_N[i] != Vec3::Zero())
-      throw Error("FE over ranks: a coupling load on a node of another rank (not supported yet)");
+      throw Error(fmt::format(
+          "FE rank {}: a coupling load on structure node {} of another rank (not sent to its "
+          "owner with gather_surface_loads)",
+          comm_->rank(), surface_node_[i]));
     surface_load_[surface_node_[i]] += surface_.forces_N[i];
   }
   surface_.clear_forces();

@@ -76,6 +76,14 @@ class FeSystem {
   // Every node's current position, from its owner, on every rank (collective).
   std::vector<Vec3> gather_positions() const;
   std::vector<Vec3> gather_velocities() const;
+  std::vector<Vec3> gather_accelerations() const;
+  // Over ranks (collective): a coupling's loads on the contact surface's nodes (one per surface
+  // node, lab frame), each rank's share of them, go to the nodes' owners. Afterwards a node's
+  // owner holds the sum over the ranks (its own share first, then the others' in rank order) and
+  // the other ranks hold zero: what step() needs, since it applies the surface's forces of the
+  // nodes a rank owns. A share on a node this rank neither owns nor holds within the halo is an
+  // error (the coupling reached beyond the halo distribute() was given). One rank: nothing.
+  void gather_surface_loads(std::vector<Vec3>& loads) const;
 
   // The step the structure needs: dt_fraction of the smallest element's guaranteed stable step
   // 2 / omega_max in the reference configuration (element_max_frequency_rad_s), reduced for
@@ -206,7 +214,10 @@ class FeSystem {
   // slots received from it, ascending; the owned nodes whose state it gets, and the nodes whose
   // state comes from it.
   std::vector<std::vector<Index>> slot_send_, slot_recv_, node_send_, node_recv_;
-  std::vector<Bytes> out_, in_;  // kept from step to step
+  // Per rank: the contact surface's nodes (surface indices) whose coupling loads this rank sends
+  // it (that rank owns them, this one holds them) and those it receives from it (owned here).
+  std::vector<std::vector<Index>> surface_send_, surface_recv_;
+  mutable std::vector<Bytes> out_, in_;  // kept from step to step
   std::vector<double> reduce_buffer_;
 };
 

@@ -369,6 +369,8 @@ void members(A& a, S& s) {
   a.field("dissipated_tangential", s.dissipated_tangential);
   a.field("dissipated_rolling", s.dissipated_rolling);
   a.field("work_on_balls_J", s.work_on_balls_J);
+  a.field("gid", s.gid);
+  a.field("owned", s.owned);
 }
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, analysis::ImpactHistogram::State>

@@ -33,7 +33,7 @@ namespace millsim::sim {
 // 7: the wet mill on the FE structure (the pulp's work on the structure).
 // 8: the pulp's fluid pairs listed once (half list).
 // 9: the DEM over ranks (per-rank files).
-inline constexpr std::uint32_t kCheckpointFormatVersion = 10;  // 10: SPH state over ranks
+inline constexpr std::uint32_t kCheckpointFormatVersion = 11;  // 11: DEM-FEM contacts over ranks
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 

@@ -14,8 +14,9 @@ DemFemStepper::DemFemStepper(dem::DemSystem& dem, fem::FeSystem& fe,
 void DemFemStepper::evaluate_coupling(double t_s) {
   geometry::Surface& surface = fe_.contact_surface();
   surface.clear_forces();
-  contact_.evaluate(dem_.balls(), surface, drive_.angle_at(t_s), drive_.omega_at(t_s), dem_.dt_s(),
+  contact_.evaluate(dem_, surface, drive_.angle_at(t_s), drive_.omega_at(t_s), dem_.dt_s(),
                     dem_.external_force_N(), dem_.external_torque_Nm());
+  fe_.gather_surface_loads(surface.forces_N);  // over ranks: each share to the nodes' owners
   held_N_ = surface.forces_N;
 }
 
@@ -32,6 +33,7 @@ void DemFemStepper::restore_loads() {
   geometry::Surface& surface = fe_.contact_surface();
   surface.clear_forces();
   contact_.reapply_loads(surface);
+  fe_.gather_surface_loads(surface.forces_N);
   held_N_ = surface.forces_N;
 }
 

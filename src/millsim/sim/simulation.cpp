@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "millsim/analysis/charge_shape.hpp"
@@ -90,12 +91,6 @@ std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
 Simulation::Simulation(Scenario scenario)
     : scenario_(std::move(scenario)), comm_(&parallel::world()) {
   const Scenario& s = scenario_;
-  if (comm_->size() > 1 && s.structure.fe)
-    throw InputError("structure.model", "\"fe\"",
-                     fmt::format("a scenario without FE structure on {} ranks (the structure is "
-                                 "not spread over ranks yet: run this scenario on one rank, with "
-                                 "threads)",
-                                 comm_->size()));
   drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
   info_.critical_speed_rpm = s.drive.critical_speed_rpm;
   info_.speed_rpm = s.drive.speed_rpm;
@@ -103,6 +98,29 @@ Simulation::Simulation(Scenario scenario)
   if (s.structure.fe) build_structure();
   if (dem_ && fe_) build_coupling();
   if (s.pulp.enabled) build_pulp();
+  if (fe_ && comm_->size() > 1) spread_structure();
+}
+
+void Simulation::spread_structure() {
+  // Slabs along the axis, as the balls' and the pulp's. A rank holds, besides the nodes it owns,
+  // those within reach of its slab: of a ball it owns touching the surface (the DEM halo) and of
+  // the pulp near its fluid (the SPH ghost reach), widened by the largest axial extent of a
+  // surface triangle (a triangle touched near the slab may reach that much farther).
+  const geometry::Surface& surface = fe_->contact_surface();
+  double extent = 0.0;
+  for (const auto& t : surface.triangles) {
+    double lo = surface.nodes_m[t[0]].z(), hi = lo;
+    for (Index k : t) {
+      lo = std::min(lo, surface.nodes_m[k].z());
+      hi = std::max(hi, surface.nodes_m[k].z());
+    }
+    extent = std::max(extent, hi - lo);
+  }
+  double reach = dem_ ? dem_->halo_m() : 0.0;
+  if (pulp_) reach = std::max(reach, pulp_->system().halo_m());
+  fe_->distribute(*comm_, Slabs::uniform(0.0, scenario_.drum.length_m, comm_->size()),
+                  /*axis=*/2, reach + extent);
+  if (contact_) contact_->distribute(*comm_);
 }
 
 std::unique_ptr<PulpModel> Simulation::new_pulp() const {
@@ -507,6 +525,10 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                         comm_);
   // The pulp on the FE structure (SPH-FEM): its kick joins the balls' load on the structure.
   coupling::SphFemCoupling* pulp_on_structure = pulp ? pulp->structure_coupling() : nullptr;
+  // Over ranks each rank's share of the pulp's load on the structure goes to the nodes' owners.
+  const std::function<void(std::vector<Vec3>&)> to_node_owners = [fe](std::vector<Vec3>& loads) {
+    fe->gather_surface_loads(loads);
+  };
   // Over several ranks every rank runs the same loop (the reductions are collective) and rank 0
   // writes the run's files; the others write theirs into a scratch folder removed at the end.
   const Comm& comm = *comm_;
@@ -587,7 +609,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       pulp_on_structure->restore({rs.pulp_structure_wall_m, rs.pulp_structure_wall_velocity_m_s,
                                   rs.pulp_structure_body_m, rs.pulp_structure_omega_rad_s,
                                   rs.pulp_work_on_structure_J});
-      pulp_on_structure->gather(pulp->system());
+      pulp_on_structure->gather(pulp->system(), to_node_owners);
     }
     if (contact != nullptr) {
       if (!c.has_contact)
@@ -692,7 +714,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   auto exchange_J = [&] {
     if (!contact) return 0.0;
     double x = contact->energy().work_on_balls_J + fe->energy().coupling_work_J;
-    if (pulp_on_structure) x -= pulp_on_structure->work_on_structure_J();
+    if (pulp_on_structure) x -= comm.sum(pulp_on_structure->work_on_structure_J());
     return x;
   };
   auto total_supplied_J = [&] {
@@ -743,22 +765,37 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       if (pulp_probe_now.empty()) pulp_probe_now = pulp->probe_pressures_Pa(drive_.angle_at(t));
       row.insert(row.end(), pulp_probe_now.begin(), pulp_probe_now.end());
     }
+    // Over ranks the element's values come from its owner, the node's from its (each rank
+    // contributes what it owns, zero otherwise, and the sum is the owner's value).
+    std::vector<double> values(6 * probes_.size(), 0.0);
     for (std::size_t k = 0; k < probes_.size(); ++k) {
       const Probe& p = probes_[k];
-      // Deflection: the node's displacement from the reference turned rigidly to the angle.
-      const double deflection =
-          (to_mill * fe->positions_m()[p.node] - fe->mesh().nodes_m[p.node]).norm();
+      double* v = values.data() + 6 * k;
+      if (fe->owns_element(p.element)) {
+        const Mat3 E = fe->green_strain(p.element);
+        const Mat3 dev = E - E.trace() / 3.0 * Mat3::Identity();
+        v[0] = fe->von_mises_Pa(p.element);
+        v[1] = std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum());
+      }
+      if (fe->owns_node(static_cast<std::size_t>(p.node))) {
+        const Vec3 a = to_mill * fe->accelerations_m_s2()[p.node];
+        // Deflection: the node's displacement from the reference turned rigidly to the angle.
+        v[2] = a.x();
+        v[3] = a.y();
+        v[4] = a.z();
+        v[5] = (to_mill * fe->positions_m()[p.node] - fe->mesh().nodes_m[p.node]).norm();
+      }
+    }
+    if (spread) comm.sum(values);
+    for (std::size_t k = 0; k < probes_.size(); ++k) {
+      const double deflection = values[6 * k + 5];
       if (t > s.torque.settling_time_s) {
         if (rs.probe_deflection_max_m.size() != probes_.size())
           rs.probe_deflection_max_m.assign(probes_.size(), 0.0);
         rs.probe_deflection_max_m[k] = std::max(rs.probe_deflection_max_m[k], deflection);
       }
-      const Mat3 E = fe->green_strain(p.element);
-      const Mat3 dev = E - E.trace() / 3.0 * Mat3::Identity();
-      const Vec3 a = to_mill * fe->accelerations_m_s2()[p.node];
-      row.insert(row.end(), {fe->von_mises_Pa(p.element),
-                             std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum()), a.x(), a.y(),
-                             a.z(), deflection});
+      row.insert(row.end(), values.begin() + static_cast<std::ptrdiff_t>(6 * k),
+                 values.begin() + static_cast<std::ptrdiff_t>(6 * k + 6));
     }
     probes_csv->write_row(row);
   };
@@ -814,8 +851,24 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     std::vector<Vec3> nodes;
     std::vector<geometry::Triangle> tris;
     std::vector<double> part, node_force, node_pressure;
+    // Over ranks a rank's copy of the FE surface is current only near its slab: its nodes as
+    // their owners have them (each rank gives the nodes it owns, the sum is the owner's).
+    geometry::Surface structure_copy;
+    if (spread && pulp_on_structure) {
+      structure_copy = pulp_on_structure->wall();
+      const auto& fe_nodes = fe->surface_nodes();
+      std::vector<double> flat(3 * structure_copy.nodes_m.size(), 0.0);
+      for (std::size_t i = 0; i < structure_copy.nodes_m.size(); ++i)
+        if (fe->owns_node(static_cast<std::size_t>(fe_nodes[i])))
+          for (int c = 0; c < 3; ++c) flat[3 * i + c] = structure_copy.nodes_m[i][c];
+      comm.sum(flat);
+      for (std::size_t i = 0; i < structure_copy.nodes_m.size(); ++i)
+        structure_copy.nodes_m[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    }
     for (std::size_t w = 0; w < pulp->mill_surfaces().size(); ++w) {
-      const auto& surf = *pulp->mill_surfaces()[w];
+      const bool copy =
+          spread && pulp_on_structure && pulp->mill_surfaces()[w] == &pulp_on_structure->wall();
+      const auto& surf = copy ? structure_copy : *pulp->mill_surfaces()[w];
       const auto& forces = all_node_forces[w];
       const Index base = static_cast<Index>(nodes.size());
       std::vector<Vec3> area_normal(surf.nodes_m.size(), Vec3::Zero());
@@ -856,30 +909,51 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       cells.offsets.push_back(static_cast<std::int64_t>(cells.connectivity.size()));
       cells.types.push_back(io::kVtkTetra);
     }
+    // Over ranks every node's state from its owner, every element's results from its owner.
+    const std::vector<Vec3> x = spread ? fe->gather_positions() : fe->positions_m();
+    const std::vector<Vec3> v = spread ? fe->gather_velocities() : fe->velocities_m_s();
+    const std::vector<Vec3> a = spread ? fe->gather_accelerations() : fe->accelerations_m_s2();
     // Deformation: the displacement from the reference turned rigidly to the drive angle.
     const Mat3 rot = dem::rotation_z(angle);
     std::vector<Vec3> deformation(m.node_count());
-    for (std::size_t n = 0; n < m.node_count(); ++n)
-      deformation[n] = fe->positions_m()[n] - rot * m.nodes_m[n];
+    for (std::size_t n = 0; n < m.node_count(); ++n) deformation[n] = x[n] - rot * m.nodes_m[n];
     const std::size_t ne = fe->element_count();
-    std::vector<double> vm(ne), strain_eq(ne), region(ne), lifter(ne);
-    std::vector<Mat3> stress(ne), strain(ne);
+    std::vector<double> vm(ne), strain_eq(ne), region(ne), lifter(ne), peak(ne);
+    std::vector<Mat3> stress(ne, Mat3::Zero()), strain(ne, Mat3::Zero());
     for (std::size_t e = 0; e < ne; ++e) {
-      stress[e] = fe->cauchy_stress_Pa(e);
-      strain[e] = fe->green_strain(e);
-      vm[e] = fem::von_mises(stress[e]);
-      const Mat3 dev = strain[e] - strain[e].trace() / 3.0 * Mat3::Identity();
-      strain_eq[e] = std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum());
+      if (fe->owns_element(e)) {
+        stress[e] = fe->cauchy_stress_Pa(e);
+        strain[e] = fe->green_strain(e);
+        peak[e] = fe->von_mises_peak_Pa()[e];
+      }
       region[e] = fe->region(e) == fem::Region::lining ? 0.0 : 1.0;
       lifter[e] = fe->lifter(e);
     }
+    if (spread) {
+      std::vector<double> flat;
+      flat.reserve(19 * ne);
+      for (std::size_t e = 0; e < ne; ++e) {
+        flat.insert(flat.end(), stress[e].data(), stress[e].data() + 9);
+        flat.insert(flat.end(), strain[e].data(), strain[e].data() + 9);
+        flat.push_back(peak[e]);
+      }
+      comm.sum(flat);
+      for (std::size_t e = 0; e < ne; ++e) {
+        stress[e] = Eigen::Map<const Mat3>(flat.data() + 19 * e);
+        strain[e] = Eigen::Map<const Mat3>(flat.data() + 19 * e + 9);
+        peak[e] = flat[19 * e + 18];
+      }
+    }
+    for (std::size_t e = 0; e < ne; ++e) {
+      vm[e] = fem::von_mises(stress[e]);
+      const Mat3 dev = strain[e] - strain[e].trace() / 3.0 * Mat3::Identity();
+      strain_eq[e] = std::sqrt(2.0 / 3.0 * (dev.array() * dev.array()).sum());
+    }
     const std::string name = fmt::format("vtk/structure_{:06}.vtu", rs.frame);
-    io::write_vtu(out / name, fe->positions_m(), cells, {},
-                  {{"displacement_m", deformation},
-                   {"velocity_m_s", fe->velocities_m_s()},
-                   {"acceleration_m_s2", fe->accelerations_m_s2()}},
+    io::write_vtu(out / name, x, cells, {},
+                  {{"displacement_m", deformation}, {"velocity_m_s", v}, {"acceleration_m_s2", a}},
                   {{"von_mises_Pa", vm},
-                   {"von_mises_peak_Pa", fe->von_mises_peak_Pa()},
+                   {"von_mises_peak_Pa", peak},
                    {"strain_eq", strain_eq},
                    {"region", region},
                    {"lifter", lifter}},
@@ -990,7 +1064,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     if (wet_stepper) {
       pulp->move_walls(0.0, 0.0);
       wet_stepper->initialise();
-      if (pulp_on_structure) pulp_on_structure->gather(pulp->system());
+      if (pulp_on_structure) pulp_on_structure->gather(pulp->system(), to_node_owners);
     } else if (pulp) {
       pulp->initialise(0.0, 0.0);
     }
@@ -1056,7 +1130,8 @@ nlohmann::json Simulation::run(const RunOptions& options) {
                                                            : wet_stepper->sph_dt_s());
           stepper->step(t - dt, on_substep);
         };
-      if (pulp_on_structure) hooks.after_sph = [&] { pulp_on_structure->gather(pulp->system()); };
+      if (pulp_on_structure)
+        hooks.after_sph = [&] { pulp_on_structure->gather(pulp->system(), to_node_owners); };
       wet_stepper->step(angle, drive_.omega_at(t), hooks);
     } else if (stepper) {
       stepper->step(t - dt, on_substep);
@@ -1335,6 +1410,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     std::vector<double> per_lifter;
     double lining_peak = 0.0;
     for (std::size_t e = 0; e < fe->element_count(); ++e) {
+      if (!fe->owns_element(e)) continue;  // over ranks: the maxima below are over the ranks'
       const double vm = fe->von_mises_peak_Pa()[e];
       if (fe->region(e) == fem::Region::lining) {
         lining_peak = std::max(lining_peak, vm);
@@ -1343,6 +1419,17 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       const std::size_t k = static_cast<std::size_t>(std::max(0, fe->lifter(e)));
       if (per_lifter.size() <= k) per_lifter.resize(k + 1, 0.0);
       per_lifter[k] = std::max(per_lifter[k], vm);
+    }
+    if (spread) {
+      // Every rank owns elements of every lifter only where the lifters span the slabs: size the
+      // list alike everywhere first.
+      int lifters = 0;
+      for (std::size_t e = 0; e < fe->element_count(); ++e)
+        if (fe->region(e) != fem::Region::lining)
+          lifters = std::max(lifters, std::max(0, fe->lifter(e)) + 1);
+      per_lifter.resize(static_cast<std::size_t>(lifters), 0.0);
+      for (double& p : per_lifter) p = comm.max(p);
+      lining_peak = comm.max(lining_peak);
     }
     j["lifter_von_mises_max_Pa"] =
         per_lifter.empty() ? 0.0 : *std::max_element(per_lifter.begin(), per_lifter.end());
@@ -1443,7 +1530,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
             {"dem", tm.dem_s}, {"sph", tm.sph_s}, {"sph_dem_coupling", tm.coupling_s}};
       }
       if (pulp_on_structure)
-        j["pulp_work_on_structure_J"] = pulp_on_structure->work_on_structure_J();
+        j["pulp_work_on_structure_J"] = comm.sum(pulp_on_structure->work_on_structure_J());
       if (inside > 0 && root)
         std::fprintf(stderr,
                      "millsim: warning: %zu pulp particles ended more than dp/2 inside a ball "

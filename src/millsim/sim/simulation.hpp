@@ -116,8 +116,9 @@ class Simulation {
   void build_structure();
   void build_coupling();
   void build_pulp();
-  void build_pulp_info();  // the pulp on every rank whole, and what `info` reports of it
-  void spread_pulp();      // over ranks: each keeps its slab of the pulp (sph::SphSystem)
+  void build_pulp_info();   // the pulp on every rank whole, and what `info` reports of it
+  void spread_structure();  // FE nodes and elements (and the balls' contacts on them) over ranks
+  void spread_pulp();       // over ranks: each keeps its slab of the pulp (sph::SphSystem)
   std::unique_ptr<PulpModel> new_pulp() const;  // over the balls and the FE lining, if any
   // The wet mill, before the run: the balls settle alone in the mill at rest for
   // pulp.charge_settle_time_s, and the pulp is filled around the settled bed.
