@@ -59,7 +59,7 @@ void print_info(const millsim::sim::Simulation& sim, int ranks) {
     fmt::print("time step           {:.3g} s ({:.1f} steps per contact)\n", i.dt_s,
                i.contact_time_s / i.dt_s);
   }
-  if ((sim.has_dem() || sim.has_pulp()) && ranks > 1) {
+  if ((sim.has_dem() || sim.has_pulp() || sim.has_structure()) && ranks > 1) {
     const millsim::sim::SlabLoad load = sim.slab_load(ranks);
     // "a / b" per rank, and how far the most loaded rank is above the mean.
     auto per_rank = [](const std::vector<std::size_t>& v, std::size_t total) {
@@ -90,6 +90,14 @@ void print_info(const millsim::sim::Simulation& sim, int ranks) {
           "per rank {} (within {:.3g} m of a slab){}\n",
           pulp, above, per_rank(load.pulp_ghosts, 0).first, load.pulp_halo_m,
           sim.has_dem() ? ", as filled in before the charge settles" : "");
+    }
+    if (sim.has_structure()) {
+      const auto [elements, above] = per_rank(load.elements, i.fe_elements);
+      fmt::print(
+          "structure balance   elements per rank {} (the largest {:.1f} % above the mean); nodes "
+          "per rank {}, and {} held from other slabs (within {:.3g} m of a slab)\n",
+          elements, above, per_rank(load.nodes, 0).first, per_rank(load.node_ghosts, 0).first,
+          load.structure_halo_m);
     }
   }
   if (sim.has_structure()) {

@@ -4,12 +4,15 @@
 # slabs), repeated REPEATS times in alternating order. Prints the throughput (ball-steps per second
 # of the whole run; with pulp also pulp particle-steps per second) of each, its ratio to 1 × 1, and
 # checks that the three give the same mean torque: to 1e-9 for the dry mill (the slabs reproduce
-# one rank's trajectories, docs/parallel.md), to TORQUE_TOL for the wet mill (the pulp's sums run
-# in another order over ranks, and the charge amplifies the round-off).
+# one rank's trajectories, docs/parallel.md), to TORQUE_TOL for the wet mill and the FE structure
+# (the pulp's sums and the structure's node loads run in another order over ranks, and the charge
+# amplifies the round-off). With the FE structure it also prints element-steps per second.
 #
 #   bash bench/mpi/scaling.sh [OUT_DIR]     (default build/mpi-scaling)
 #   CASE=cases/sala/wet-quick.toml END_TIME=0.5 SETTLING=0.2 TORQUE_TOL=0.03 \
 #     bash bench/mpi/scaling.sh build/mpi-scaling-wet      (the wet mill, docs/performance.md §8)
+#   CASE=cases/sala/dry-elastic.toml END_TIME=0.7 SETTLING=0.5 TORQUE_TOL=0.05 \
+#     bash bench/mpi/scaling.sh build/mpi-scaling-fe       (balls on the FE structure, §8)
 #
 # Environment: CASE [cases/sala/dry.toml], END_TIME [1.0 s: the charge settles, the drive ramps
 # up, then 0.4 s at speed], SETTLING [0.65 s, analysis.settling_time_s], TORQUE_TOL [1e-9,
@@ -31,7 +34,7 @@ mkdir -p "$OUT"
 common=(--quiet --end-time "$END_TIME" --set output.vtk_interval_s=0 --set output.torque_full_rate=false
         --set analysis.settling_time_s="$SETTLING" --set checkpoint.at_end=false "${EXTRA[@]}")
 "$BIN" info "$CASE" --ranks 2 "${EXTRA[@]}" 2>/dev/null |
-  grep -E "^(charge|pulp  |decomposition|load balance|pulp balance)" || true
+  grep -E "^(charge|pulp  |structure  |decomposition|load balance|pulp balance|structure balance)" || true
 run() {  # name ranks threads
   local dir="$OUT/$1-$4"
   rm -rf "$dir"
@@ -62,15 +65,19 @@ for key in names:
 base = sum(s["ball_steps_per_s"] for s in rows["r1t1"]) / reps
 torque = rows["r1t1"][0]["torque_mean_Nm"]
 wet = "pulp_particle_steps_per_s" in rows["r1t1"][0]
+fe = "element_steps_per_s" in rows["r1t1"][0]
 print(f"{'configuration':22s} {'wall s':>8s} {'ball-steps/s':>13s} {'vs 1x1':>7s}"
-      + (f" {'pulp steps/s':>13s}" if wet else "") + "  mean torque N m")
+      + (f" {'pulp steps/s':>13s}" if wet else "")
+      + (f" {'element-steps/s':>15s}" if fe else "") + "  mean torque N m")
 for key, label in names.items():
     rate = sum(s["ball_steps_per_s"] for s in rows[key]) / reps
     wall = sum(s["wall_time_s"] for s in rows[key]) / reps
     t = rows[key][0]["torque_mean_Nm"]
     pulp = (f" {sum(s['pulp_particle_steps_per_s'] for s in rows[key]) / reps:13.4g}"
             if wet else "")
-    print(f"{label:22s} {wall:8.1f} {rate:13.4g} {rate / base:7.3f}{pulp}  {t:.12g}")
+    elements = (f" {sum(s['element_steps_per_s'] for s in rows[key]) / reps:15.4g}"
+                if fe else "")
+    print(f"{label:22s} {wall:8.1f} {rate:13.4g} {rate / base:7.3f}{pulp}{elements}  {t:.12g}")
     assert abs(t - torque) <= tol * abs(torque), (key, t, torque)
 print(f"the mean torque is the same in all three (to {tol:g} relative)")
 PY

@@ -191,6 +191,11 @@ PY
 # come from the nodes' and elements' owners (the same as one rank's at the start).
 fe_case="$src/cases/sala/dry-elastic.toml"
 fe_short=(--set drive.start_time_s=0.05 --set drive.ramp_time_s=0.02 --set analysis.settling_time_s=0.08)
+# 600 elements in 15 layers of 40 along the 0.45 m axis: the cut at 0.225 m halves the 8th layer,
+# whose centroids lie on it and go to the upper slab: 7 and 8 layers.
+"$bin" info "$fe_case" --ranks 2 > "$tmp/fe-info" || fail "info --ranks 2 (FE)"
+grep -q "structure balance   elements per rank 280 / 320" "$tmp/fe-info" ||
+  fail "info: no structure balance line: $(cat "$tmp/fe-info")"
 "$bin" run "$fe_case" --out "$tmp/fe1" --end-time 0.12 "${short[@]}" "${fe_short[@]}" > /dev/null 2> "$tmp/fe1.err" ||
   fail "FE structure, 1 rank: $(cat "$tmp/fe1.err")"
 mpi run "$fe_case" --out "$tmp/fe2" --end-time 0.12 "${short[@]}" "${fe_short[@]}" > /dev/null 2> "$tmp/fe2.err" ||
@@ -222,6 +227,25 @@ assert frames, pvd
 vtu = open(os.path.join(two, frames[-1]), "rb").read(4096).decode("latin-1")
 m = re.search(r'NumberOfPoints="(\d+)" NumberOfCells="(\d+)"', vtu)
 assert m and int(m.group(1)) == a["fe_nodes"] and int(m.group(2)) == a["fe_elements"], m
+PY
+# Stopped at 0.09 s (balls on the lining, contact histories in every rank's checkpoint) and
+# resumed on 2 ranks: the uninterrupted 2-rank run exactly.
+mpi run "$fe_case" --out "$tmp/fep" --end-time 0.09 "${short[@]}" "${fe_short[@]}" > /dev/null 2> "$tmp/fep.err" ||
+  fail "FE structure, 2 ranks to 0.09 s: $(cat "$tmp/fep.err")"
+mpi run --resume "$tmp/fep" --end-time 0.12 --quiet > /dev/null 2> "$tmp/fer.err" ||
+  fail "FE structure, resume on 2 ranks: $(cat "$tmp/fer.err")"
+for f in torque.csv probes.csv; do
+  cmp -s "$tmp/fe2/$f" "$tmp/fep/$f" ||
+    fail "FE structure: the resumed 2-rank run's $f differs from the uninterrupted one"
+done
+/usr/bin/python3 - "$tmp/fe2" "$tmp/fep" <<'PY' || fail "FE structure: the resumed 2-rank run differs"
+import json, os, sys
+a = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+b = json.load(open(os.path.join(sys.argv[2], "summary.json")))
+assert b["restarts"] == 1
+for k in ["torque_mean_Nm", "structure_contacts", "lifter_von_mises_max_Pa", "energy_J",
+          "structure_energy_J", "rank_balls", "charge_energy_balance_error"]:
+    assert a[k] == b[k], (k, a[k], b[k])
 PY
 # Commands that are not spread are refused, not run twice into the same files.
 mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"

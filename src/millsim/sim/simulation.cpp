@@ -101,11 +101,11 @@ Simulation::Simulation(Scenario scenario)
   if (fe_ && comm_->size() > 1) spread_structure();
 }
 
-void Simulation::spread_structure() {
-  // Slabs along the axis, as the balls' and the pulp's. A rank holds, besides the nodes it owns,
-  // those within reach of its slab: of a ball it owns touching the surface (the DEM halo) and of
-  // the pulp near its fluid (the SPH ghost reach), widened by the largest axial extent of a
-  // surface triangle (a triangle touched near the slab may reach that much farther).
+double Simulation::structure_halo_m() const {
+  // A rank holds, besides the nodes it owns, those within reach of its slab: of a ball it owns
+  // touching the surface (the DEM halo) and of the pulp near its fluid (the SPH ghost reach),
+  // widened by the largest axial extent of a surface triangle (a triangle touched near the slab
+  // may reach that much farther).
   const geometry::Surface& surface = fe_->contact_surface();
   double extent = 0.0;
   for (const auto& t : surface.triangles) {
@@ -118,8 +118,13 @@ void Simulation::spread_structure() {
   }
   double reach = dem_ ? dem_->halo_m() : 0.0;
   if (pulp_) reach = std::max(reach, pulp_->system().halo_m());
+  return reach + extent;
+}
+
+void Simulation::spread_structure() {
+  // Slabs along the axis, as the balls' and the pulp's.
   fe_->distribute(*comm_, Slabs::uniform(0.0, scenario_.drum.length_m, comm_->size()),
-                  /*axis=*/2, reach + extent);
+                  /*axis=*/2, structure_halo_m());
   if (contact_) contact_->distribute(*comm_);
 }
 
@@ -404,6 +409,23 @@ SlabLoad Simulation::slab_load(int ranks) const {
   if (pulp_) {
     load.pulp_halo_m = pulp_->system().halo_m();
     count(pulp_initial_z_m_, load.pulp_halo_m, load.pulp, load.pulp_ghosts);
+  }
+  if (fe_) {
+    const fem::Mesh& m = fe_->mesh();
+    std::vector<double> centroid_z;
+    for (std::size_t e = 0; e < fe_->element_count(); ++e) {
+      int n = 0;
+      const auto nodes = fe_->element_nodes(e, n);
+      double z = 0.0;
+      for (int a = 0; a < n; ++a) z += m.nodes_m[nodes[a]].z();
+      centroid_z.push_back(z / n);
+    }
+    std::vector<std::size_t> unused;
+    count(centroid_z, 0.0, load.elements, unused);
+    std::vector<double> node_z;
+    for (const Vec3& p : m.nodes_m) node_z.push_back(p.z());
+    load.structure_halo_m = structure_halo_m();
+    count(node_z, load.structure_halo_m, load.nodes, load.node_ghosts);
   }
   return load;
 }

@@ -70,6 +70,10 @@ struct SlabLoad {
   // the other slabs' particles within the pulp's halo (twice the SPH list radius).
   std::vector<std::size_t> pulp, pulp_ghosts;
   double pulp_halo_m = 0.0;
+  // The FE structure: elements per slab (by reference centroid), nodes per slab, and the other
+  // slabs' nodes a rank holds within the structure's halo (their state sent to it every step).
+  std::vector<std::size_t> elements, nodes, node_ghosts;
+  double structure_halo_m = 0.0;
 };
 
 struct RunOptions {
@@ -118,7 +122,8 @@ class Simulation {
   void build_pulp();
   void build_pulp_info();   // the pulp on every rank whole, and what `info` reports of it
   void spread_structure();  // FE nodes and elements (and the balls' contacts on them) over ranks
-  void spread_pulp();       // over ranks: each keeps its slab of the pulp (sph::SphSystem)
+  double structure_halo_m() const;  // how far from its slab a rank holds the structure's nodes
+  void spread_pulp();               // over ranks: each keeps its slab of the pulp (sph::SphSystem)
   std::unique_ptr<PulpModel> new_pulp() const;  // over the balls and the FE lining, if any
   // The wet mill, before the run: the balls settle alone in the mill at rest for
   // pulp.charge_settle_time_s, and the pulp is filled around the settled bed.
