@@ -32,7 +32,8 @@ Reads (every number and figure of the page comes from these files, nothing is ty
                  samples), the profiles are plotted.
 Writes --out (default docs/validation.md) and PNG figures in validation/ beside it.
 
-The acceptance of issue 7, evaluated on the dry-speed study: every completed case with
+The acceptance of issue 7, evaluated on the dry-speed study (12 mm bars) and on dry-speed-6mm
+(6 mm bars; the SALA lifters are not published), each on its own: every completed case with
 0.5 <= phi <= 0.9 within +-15 % of Morrell's net power (power_model_morrell_W), the cases covering
 phi = 0.5 and 0.9; and the trend: the simulated power rises over 50-70 % (least-squares slope > 0)
 and flattens near 80-90 % (slope over 80-90 % below the slope over 50-70 %, but not a fall: not
@@ -69,8 +70,8 @@ SUITE_SYSTEMS = [
     ("ChungOoi", "DEM"),
     ("Mill", "mill"),
 ]
-STUDIES = ["dry-speed", "dry-lifter-height", "dry-filling", "wet-vs-dry", "pulp-viscosity",
-           "pulp-density"]
+STUDIES = ["dry-speed", "dry-speed-6mm", "dry-lifter-height", "dry-filling", "wet-vs-dry",
+           "pulp-viscosity", "pulp-density"]
 MORRELL_BAND = 0.15  # issue 7: within +-15 % of Morrell's C-model net power
 
 
@@ -682,19 +683,28 @@ def studies_section(page, studies_dirs, outcomes):
     figdir = page.figdir
     studies = {n: read_study(studies_dirs, n) for n in STUDIES}
 
-    # Dry power against speed: the acceptance.
-    name = "dry-speed"
-    s = studies[name]
-    if study_header(page, name, s, "Dry SALA mill, net power against speed, 50–90 % of critical. "
-                    "Acceptance (issue 7): within ±15 % of Morrell's C-model net power across "
-                    "50–90 % and its trend (rise, then flattening near 80–90 %).",
-                    studies_dirs):
+    # Dry power against speed: the acceptance, on the 12 mm bars of cases/sala/dry.toml and on
+    # 6 mm bars (the SALA mill's lifter profile is not published: both are assumptions).
+    for name, what, fig in [
+            ("dry-speed", "Dry SALA mill (12 × 12 mm lifter bars, `cases/sala/dry.toml`), net "
+             "power against speed, 50–90 % of critical. Acceptance (issue 7): within ±15 % of "
+             "Morrell's C-model net power across 50–90 % and its trend (rise, then flattening "
+             "near 80–90 %).", "dry_speed_power.png"),
+            ("dry-speed-6mm", "The same sweep on lifter bars 6 mm high (12 mm wide). The "
+             "laboratory mill's lifter profile is not published; Morrell's model has no lifter "
+             "term, so which verdict applies to the SALA mill depends on its lifters. Its 60, 75 "
+             "and 90 % cases are dry-lifter-height's 6 mm cases (the same scenarios).",
+             "dry_speed_6mm_power.png")]:
+        s = studies[name]
+        if not study_header(page, name, s, what, studies_dirs):
+            outcomes.append((name, "NOT RUN", ""))
+            continue
         rows = s["completed"]
         phi, power, morrell = power_figure(
             page, rows, ("drive.fraction_of_critical", "fraction_of_critical"),
-            "fraction of critical speed", "Dry mill: net power against speed",
-            "dry_speed_power.png", "Dry mill: simulated net power against speed, with Morrell's "
-            "C-model (±15 % band) and Hogg & Fuerstenau")
+            "fraction of critical speed", f"{name}: net power against speed", fig,
+            f"{name}: simulated net power against speed, with Morrell's C-model (±15 % band) and "
+            "Hogg & Fuerstenau")
         verdict, lines, cases = speed_acceptance(phi, power, morrell)
         page.add("| φ | millsim P (W) | Morrell (W) | P / Morrell − 1 | within ±15 % |",
                  "|---|---|---|---|---|")
@@ -713,8 +723,6 @@ def studies_section(page, studies_dirs, outcomes):
                                 ("toe_angle_deg", "toe (deg)"),
                                 ("shoulder_angle_deg", "shoulder (deg)"),
                                 ("power_model_hogg_fuerstenau_W", "H&F (W)")])
-    else:
-        outcomes.append((name, "NOT RUN", ""))
 
     name = "dry-lifter-height"
     s = studies[name]
