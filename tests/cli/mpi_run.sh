@@ -247,6 +247,36 @@ for k in ["torque_mean_Nm", "structure_contacts", "lifter_von_mises_max_Pa", "en
           "structure_energy_J", "rank_balls", "charge_energy_balance_error"]:
     assert a[k] == b[k], (k, a[k], b[k])
 PY
+# The full wet mill, pulp and balls on the FE lining (SPH-FEM and DEM-FEM over ranks), short and
+# coarse: the pulp's share of its load on a node goes to the node's owner too. The pulp's sums and
+# the structure's node loads run in another order, so the run departs from one rank's from the
+# first steps (4e-7 relative at 10 ms, measured): the torque series of the first 20 ms agree to
+# 1e-5, the pulp's work on the structure to 1e-5; balls, pulp particles and pulp mass conserved.
+wfe=(--quiet --set pulp.dp_m=0.0075 --set charge.filling_fraction=0.05
+     --set pulp.charge_settle_time_s=0.03 --set drive.start_time_s=0.03 --set drive.ramp_time_s=0.02
+     --set analysis.settling_time_s=0.05 --set contact.dt_fraction=0.1 --set output.vtk_interval_s=0.03)
+"$bin" run "$src/cases/sala/wet.toml" --out "$tmp/wfe1" --end-time 0.06 "${wfe[@]}" > /dev/null 2> "$tmp/wfe1.err" ||
+  fail "wet on the FE lining, 1 rank: $(cat "$tmp/wfe1.err")"
+mpi run "$src/cases/sala/wet.toml" --out "$tmp/wfe2" --end-time 0.06 "${wfe[@]}" > /dev/null 2> "$tmp/wfe2.err" ||
+  fail "wet on the FE lining, 2 ranks: $(cat "$tmp/wfe2.err")"
+/usr/bin/python3 - "$tmp/wfe1" "$tmp/wfe2" <<'PY' || fail "wet on the FE lining: 2 ranks differ from 1"
+import csv, json, os, sys
+a = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+b = json.load(open(os.path.join(sys.argv[2], "summary.json")))
+assert b["ranks"] == 2 and b["completed"] is True
+assert sum(b["rank_balls"]) == b["balls"] == a["balls"], (b["rank_balls"], a["balls"])
+assert sum(b["rank_pulp_particles"]) == b["pulp_particles"] == a["pulp_particles"]
+assert abs(b["pulp_mass_kg"] - a["pulp_mass_kg"]) <= 1e-12 * a["pulp_mass_kg"]
+assert b["pulp_leaked"] == 0 and b["pulp_inside_balls"] == 0
+w1, w2 = a["pulp_work_on_structure_J"], b["pulp_work_on_structure_J"]
+assert w1 != 0.0 and abs(w2 - w1) <= 1e-5 * abs(w1), (w1, w2)
+ta = list(csv.reader(open(os.path.join(sys.argv[1], "torque.csv"))))[1:]
+tb = list(csv.reader(open(os.path.join(sys.argv[2], "torque.csv"))))[1:]
+early = [(float(x[2]), float(y[2])) for x, y in zip(ta, tb) if float(x[0]) <= 0.02]
+assert len(early) >= 2
+for x, y in early:
+    assert abs(x - y) <= 1e-5 * abs(x) + 1e-12, (x, y)
+PY
 # Commands that are not spread are refused, not run twice into the same files.
 mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"
 code=$?
