@@ -28,4 +28,11 @@ TEST(DistributedDemFem, TwoInProcessRanksKeepTheContactsOfMigratingBalls) {
   check_ranks(2);
 }
 
+// Three slabs of 67 mm: every ball lies in the middle one, 30 mm or more from its cuts, so the
+// outer ranks hold no ball at all (not even a ghost) and must still take part in every collective
+// of the contact (a rank without balls once skipped the migration exchange and broke the others').
+TEST(DistributedDemFem, ThreeInProcessRanksWithOuterRanksWithoutBalls) {
+  check_ranks(3);
+}
+
 }  // namespace
