@@ -2,7 +2,8 @@
 # Copies the results of the studies run by `millsim sweep` into a cache that can be committed, so
 # that the validation report (scripts/validation_report.sh) can be regenerated on another machine
 # without running the studies again (they take hours). For each FROM/<study>/study.csv: study.csv,
-# study.json and, per case, summary.json, torque_by_angle.csv, scenario.toml, status.json and
+# study.json and, per case, summary.json, torque.csv (100 Hz, for the statistical error of the mean),
+# torque_by_angle.csv, scenario.toml, status.json and
 # case.json; no checkpoints, time series or VTK. TO/<study> is replaced as a whole (written beside
 # it first). A study cut short is cached with the cases it finished.
 #
@@ -48,7 +49,7 @@ for csv in "$from_root"/*/study.csv; do
   for case_dir in "$from"/cases/*/; do
     name=$(basename "$case_dir")
     mkdir -p "$to.new/cases/$name" || fail "cannot write $to.new/cases/$name"
-    for f in summary.json torque_by_angle.csv scenario.toml status.json case.json; do
+    for f in summary.json torque.csv torque_by_angle.csv scenario.toml status.json case.json; do
       [[ ! -f $case_dir$f ]] || cp "$case_dir$f" "$to.new/cases/$name/" || fail "copying $case_dir$f failed"
     done
   done

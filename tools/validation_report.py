@@ -406,6 +406,44 @@ def read_profiles(study_dir, rows):
     return out
 
 
+def mean_standard_error(study_dir, case):
+    """Statistical error of a case's mean torque, by batch means: torque.csv's samples after
+    analysis.settling_time_s cut into consecutive batches of one lifter passage (360° / lifter
+    count of mill angle, 90° without lifters), SE = std of the batch means / sqrt(batches).
+    Batches this long are nearly independent for a tumbling charge (the torque's memory is about
+    one lifter passage); where they are not, the SE is low. None without torque.csv or with fewer
+    than four batches."""
+    path = os.path.join(study_dir, "cases", (case or "").strip(), "torque.csv")
+    settling = scenario_value(study_dir, case, "analysis.settling_time_s") or 0.0
+    lifters = scenario_value(study_dir, case, "mill.lifters.count") or 0
+    span = 360.0 / lifters if lifters > 0 else 90.0
+    try:
+        with open(path, newline="") as f:
+            data = list(csv.DictReader(f))
+    except OSError:
+        return None
+    batches, current, start, last, turned = [], [], None, None, 0.0
+    for d in data:
+        t, a, q = to_number(d.get("time_s")), to_number(d.get("angle_deg")), to_number(d.get("torque_Nm"))
+        if t is None or a is None or q is None or t <= settling:
+            continue
+        if last is not None:
+            step = (a - last) % 360.0  # the angle is written modulo 360
+            turned += step if step < 180.0 else step - 360.0
+        last = a
+        if start is None:
+            start = turned
+        if abs(turned - start) >= span:
+            batches.append(sum(current) / len(current))
+            current, start = [], turned
+        current.append(q)
+    if len(batches) < 4:
+        return None
+    m = sum(batches) / len(batches)
+    var = sum((b - m) ** 2 for b in batches) / (len(batches) - 1)
+    return (var / len(batches)) ** 0.5
+
+
 def scenario_value(study_dir, case, key):
     """The value of a dotted scenario key in <study_dir>/cases/<case>/scenario.toml (the resolved
     scenario `millsim sweep` writes for each case), or None where the file or the key is missing."""
@@ -815,21 +853,43 @@ def studies_section(page, studies_dirs, outcomes):
                             os.path.join(figdir, fig), logx)
             page.figure(fig, f"{name}: mean torque and net power against {xlabel}")
         pts = [(a, b) for a, b in zip(x, torque) if a is not None and b is not None]
+        errors = [mean_standard_error(s["dir"], r.get("case")) for r in rows]
+        for r, e in zip(rows, errors):
+            r["torque_mean_se_Nm"] = "" if e is None else repr(e)
+        known = [e for e in errors if e is not None]
         spread = ""
+        significant = None
         if len(pts) >= 2:
             ys = [b for _, b in pts]
             lo, hi = min(ys), max(ys)
             spread = (f" The means of the cases run differ by {hi - lo:.3g} N m "
                       f"({100.0 * (hi - lo) / abs(lo):.2g} % of the smallest).")
+            if len(known) == len(rows):
+                # Two means differ significantly when apart by more than twice the standard
+                # error of their difference.
+                se = max(known)
+                significant = (hi - lo) > 2.0 * (2.0 ** 0.5) * se
+                spread += (f" The standard error of a mean (batch means over lifter passages, "
+                           f"column SE) is at most {se:.2g} N m: the spread is "
+                           + ("larger than twice that of a difference, a real change."
+                              if significant else
+                              "within twice that of a difference, no change shown."))
+        _, std = column(rows, "torque_std_Nm")
+        spts = [(a, b) for a, b in zip(x, std) if a is not None and b is not None]
         if len(pts) < 3:
             # Two means a fraction of the torque's spread apart are no trend.
             word = f"not judged yet ({len(pts)} of {len(s['rows'])} cases completed)"
             page.add(f"The trend of the mean torque with {key} is {word}.{spread}", "")
         else:
             word = trend_word(pts)
-            page.add(f"The mean torque {word} with {key} (observed; no gate).{spread}", "")
-        outcomes.append((name, "run", f"torque {word}"))
+            within = ", all within the statistical error" if significant is False else ""
+            page.add(f"The mean torque {word} with {key}{within} (observed; no gate).{spread} "
+                     f"The torque's fluctuation (std) {trend_word(spts)} with {key}: "
+                     + ", ".join(f"{fmt(b)}" for _, b in sorted(spts)) + " N m.", "")
+        outcomes.append((name, "run", f"torque {word}"
+                         + (" (within the statistical error)" if significant is False else "")))
         case_table(page, rows, [(key, key), ("torque_mean_Nm", "torque (N m)"),
+                                ("torque_mean_se_Nm", "SE (N m)"),
                                 ("torque_std_Nm", "torque std (N m)"),
                                 ("power_net_W", "P (W)"),
                                 ("torque_pulp_share_Nm", "pulp share (N m)"),

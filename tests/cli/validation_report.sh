@@ -116,11 +116,35 @@ for png in gate_use.png dry_speed_power.png dry_lifter_height_power.png series_0
   grep -q "](validation/$png)" "$page" || fail "$png not referenced from the page"
 done
 
+# The statistical error of a mean torque: batch means over lifter passages (90° with 4 lifters) of
+# the samples after the settling time. Batches alternating between 10 and 12 N m (8 of them, the
+# angle wrapping at 360°): SE = std(batch means) / sqrt(8) = 1.0690 / 2.828 = 0.37796 N m.
+mkdir -p "$tmp/se/s/cases/c"
+printf 'analysis.settling_time_s = 0.5\nmill.lifters.count = 4\n' >"$tmp/se/s/cases/c/scenario.toml"
+/usr/bin/python3 - "$tool" "$tmp/se/s" <<'PY' || fail "the standard error of a mean torque"
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("report", sys.argv[1])
+report = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(report)
+with open(sys.argv[2] + "/cases/c/torque.csv", "w") as f:
+    f.write("time_s,angle_deg,torque_Nm\n")
+    f.write("0.1,0,99\n0.2,10,99\n")  # before the settling time: left out
+    t, a = 0.6, 0.0
+    for batch in range(9):  # the ninth is left open: not counted
+        for k in range(9):
+            f.write(f"{t:.3f},{a % 360.0:.1f},{10.0 if batch % 2 == 0 else 12.0}\n")
+            t += 0.01
+            a += 10.0
+se = report.mean_standard_error(sys.argv[2], "c")
+assert se is not None and abs(se - 0.377964) < 1e-5, se
+PY
+
 # The study cache (scripts/cache_studies.sh): the results only, no checkpoints; replaced whole.
 c="$tmp/cache_from/dry-speed/cases/000-fraction_of_critical=0.5"
 mkdir -p "$c"
 cp "$tmp/in_band/dry-speed/study.csv" "$tmp/cache_from/dry-speed/"
 echo '{"completed": true}' >"$c/summary.json"; echo 'x' >"$c/checkpoint.bin"; echo 'x' >"$c/torque.csv"
+echo 'x' >"$c/energy.csv"
 echo '{"id": "000"}' >"$c/case.json"
 cp "$tmp/in_band/dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv" "$c/"
 u="$tmp/cache_from/dry-speed/cases/001-fraction_of_critical=0.6"  # cut short: not restored
@@ -129,14 +153,14 @@ mkdir -p "$tmp/cache/dry-speed/cases/stale"
 bash "$src/scripts/cache_studies.sh" "$tmp/cache_from" "$tmp/cache" >"$tmp/cache.log" 2>&1 ||
   fail "cache_studies.sh failed: $(cat "$tmp/cache.log")"
 got=$(cd "$tmp/cache" && find . -type f | sort | tr '\n' ' ')
-want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv ./dry-speed/cases/001-fraction_of_critical=0.6/case.json ./dry-speed/cases/001-fraction_of_critical=0.6/summary.json ./dry-speed/study.csv "
+want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque.csv ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv ./dry-speed/cases/001-fraction_of_critical=0.6/case.json ./dry-speed/cases/001-fraction_of_critical=0.6/summary.json ./dry-speed/study.csv "
 [[ $got == "$want" ]] || fail "cache holds '$got', expected '$want'"
 [[ ! -e $tmp/cache/dry-speed/cases/stale ]] || fail "the old cache was not replaced"
 # --restore: the completed case goes back (for the sweep to skip it), the unfinished one does not.
 bash "$src/scripts/cache_studies.sh" --restore "$tmp/restored" "$tmp/cache" >"$tmp/cache.log" 2>&1 ||
   fail "cache_studies.sh --restore failed: $(cat "$tmp/cache.log")"
 got=$(cd "$tmp/restored" && find . -type f | sort | tr '\n' ' ')
-want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv "
+want="./dry-speed/cases/000-fraction_of_critical=0.5/case.json ./dry-speed/cases/000-fraction_of_critical=0.5/summary.json ./dry-speed/cases/000-fraction_of_critical=0.5/torque.csv ./dry-speed/cases/000-fraction_of_critical=0.5/torque_by_angle.csv "
 [[ $got == "$want" ]] || fail "restored '$got', expected '$want'"
 grep -q "1 completed case(s) restored" "$tmp/cache.log" || fail "no count: $(cat "$tmp/cache.log")"
 bash "$src/scripts/cache_studies.sh" "$tmp/none" "$tmp/cache" >"$tmp/cache.log" 2>&1 &&
