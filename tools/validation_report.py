@@ -924,6 +924,11 @@ Known limits, from the project's own documents:
   detector can place, and it now reports none (`shoulder_angle_deg` null, `charge_shape_valid`
   false). The cached dry-filling run at J = 0.20 predates that and carries an angle past +180°
   (−174°; its table here leaves the angles out); the torque and power are unaffected.
+- **The lifter profile is an assumption.** The SALA mill's lifters are not published; the speed
+  acceptance is judged on two assumed heights (dry-speed: 12 × 12 mm bars, dry-speed-6mm: 6 mm
+  high), and its verdict differs between them: tall bars throw the charge over at high speed,
+  where Morrell's model, which has no lifter term, keeps the power rising. Which verdict holds for
+  the laboratory mill depends on its lifters; the torque measured at 100 Hz would tell.
 - **Power models are calibrations.** Morrell's k = 1.26 lumps what his continuum picture leaves
   out; its uncalibrated charge-motion power P_t and the net power k·P_t differ by 26 %, more than
   the ±15 % band of the speed acceptance (docs/theory.md §16.5).
