@@ -94,12 +94,18 @@ PY
 # Interrupted through mpirun (SIGTERM reaches every rank; they stop at the same step, each writes
 # its checkpoint), then resumed: again the uninterrupted run's results exactly. (mpirun itself
 # exits with 1 for a job whose ranks stopped on a signal; each rank exits with 130.)
-# (Run towards 0.6 s, stopped after 2.5 s of wall time, about 0.15 s simulated, once the ranks
-# handle signals; resumed to the reference's 0.35 s.)
+# (Run towards 0.6 s and stopped once rank 0's progress line shows t >= 0.05 s: the ranks then
+# handle signals, and the stop comes well before the reference's 0.35 s, to which the run is
+# resumed, on a fast machine as on a slow one. A fixed wait of 2.5 s reached 0.36 s on an idle
+# machine.)
 mpirun -np 2 --oversubscribe -x OMP_NUM_THREADS "$bin" run "$case" --out "$tmp/int" --end-time 0.6 \
-  "${short[@]}" > /dev/null 2> "$tmp/int.err" &
+  "${short[@]:1}" --set output.progress_interval_s=0.05 > /dev/null 2> "$tmp/int.err" &
 pid=$!  # mpirun itself (not a subshell), which passes the signal on to the ranks
-sleep 2.5
+for _ in $(seq 1200); do
+  t=$(grep -oE 't = [0-9.]+' "$tmp/int.err" 2>/dev/null | tail -1 | cut -d' ' -f3)
+  [[ -n $t ]] && awk -v t="$t" 'BEGIN { exit !(t >= 0.05) }' && break
+  sleep 0.05
+done
 kill -TERM $pid
 wait $pid
 grep -q '"completed": false' "$tmp/int/summary.json" ||
