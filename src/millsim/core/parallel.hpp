@@ -3,8 +3,13 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace millsim {
+
+// The calling thread's number in its team and the team's size (0 and 1 outside a parallel region).
+int team_thread();
+int team_size();
 
 // Calls body(i) for i in [0, n) on the OpenMP thread team. Iterations must be independent.
 template <class Body>
@@ -38,6 +43,34 @@ void parallel_for_interleaved(std::size_t n, std::size_t block, const Body& body
 #pragma omp parallel for schedule(static, b)
   for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
+
+// As parallel_for, but thread t of the team takes the contiguous range [split[t], split[t + 1]):
+// for per-item loops whose cost is uneven but known (a ball's contacts), split so that each
+// thread gets the same cost while keeping its items together in memory. split holds
+// thread_count() + 1 bounds from 0 to n (balanced_split below); a team of another size falls back
+// to parallel_for. Each iteration writes only its own results, so the bits do not depend on it.
+template <class Body>
+void parallel_for_split(const std::vector<std::size_t>& split, const Body& body) {
+  const int parts = static_cast<int>(split.size()) - 1;
+  if (parts < 1) return;
+#pragma omp parallel
+  {
+    const int t = team_thread();
+    if (team_size() == parts) {
+      for (std::size_t i = split[static_cast<std::size_t>(t)];
+           i < split[static_cast<std::size_t>(t) + 1]; ++i)
+        body(i);
+    } else {
+#pragma omp for schedule(static)
+      for (long long i = 0; i < static_cast<long long>(split.back()); ++i)
+        body(static_cast<std::size_t>(i));
+    }
+  }
+}
+
+// Bounds for parallel_for_split: `parts` contiguous ranges of [0, cost.size()) with sums of cost as
+// equal as the items allow.
+std::vector<std::size_t> balanced_split(const std::vector<float>& cost, int parts);
 
 // Number of threads parallel_for uses, and a way to set it (0 keeps the OpenMP default).
 int thread_count();

@@ -14,10 +14,14 @@ namespace millsim::dem {
 namespace {
 
 constexpr double kSkinFractionOfRadius = 0.1;
-// Balls per block of the interleaved per-ball loops: a ball's cost depends on its contacts (the
-// balls against the shell have walls to test, those numbered last have their partners in the
-// reverse list), so an even split by index leaves one thread waiting.
-constexpr std::size_t kBallBlock = 32;
+// Relative cost of a ball in the force, gather and dissipation loops, in units of one neighbour-
+// list entry scanned (about 9 ns on the 2-core test machine, from a profile of the dry mill): the
+// ball itself, each active contact (law, dissipation), each wall triangle scanned and each that
+// passes the plane test (closest point). A pair is evaluated by its lower-numbered ball, so with
+// an even split by index the first thread holds most of the contacts; the split follows the cost.
+constexpr float kCostBall = 10.0F, kCostContact = 14.0F, kCostScanned = 1.0F, kCostTested = 2.0F;
+// Steps between new splits (and at every neighbour rebuild).
+constexpr long long kSplitInterval = 64;
 
 // Normal impact energy ½ m* v_n² of a contact that has just begun (0 if it is not closing).
 double impact_energy_J(const ContactKinematics& kin) {
@@ -200,6 +204,7 @@ void DemSystem::build_reverse_index() {
 
 void DemSystem::pair_forces(std::size_t i) {
   const double dt = settings_.dt_s;
+  PairCount count;
   {
     const Vec3& xi = balls_.position_m[i];
     const double ri = balls_.radius_m[i];
@@ -243,6 +248,8 @@ void DemSystem::pair_forces(std::size_t i) {
                                   ri * rj / rsum,
                                   mi * mj / (mi + mj)};
       pair_impact_J_[k] = pair_active_[k] ? 0.0 : impact_energy_J(kin);
+      count.impact = count.impact || pair_impact_J_[k] > 0.0;
+      ++count.active;
       const ContactResult r = evaluate_contact(ball_ball_, kin, pair_history_[k], dt);
       pair_force_[k] = r.force_N;
       pair_torque_i_[k] = (-ai * n).cross(r.force_N) + r.rolling_torque_Nm;
@@ -258,6 +265,7 @@ void DemSystem::pair_forces(std::size_t i) {
                                   kin.m_eff_kg);
     }
   }
+  pair_active_count_[i] = count;
 }
 
 void DemSystem::wall_forces(std::size_t b) {
@@ -272,6 +280,7 @@ void DemSystem::wall_forces(std::size_t b) {
     wall_surface_force_[b * n_surf + s].setZero();
   }
   wall_slot_count_[wall_buffer_][b] = 0;
+  wall_cost_[b] = 0.0F;
   if (walls_.empty()) return;
 
   const Mat3& rot = wall_rotation_;
@@ -282,12 +291,14 @@ void DemSystem::wall_forces(std::size_t b) {
 
   std::array<WallCandidate, kMaxWallCandidates> cand;
   int nc = 0;
+  int tested = 0;
   for (std::size_t k = first; k != last; ++k) {
     // Cheap rejection first: a ball farther than its radius from the triangle's plane cannot touch
     // it.
     const Eigen::Vector4d& plane = wall_grid_.plane(k);
     if (std::abs(plane.x() * x.x() + plane.y() * x.y() + plane.z() * x.z() - plane.w()) >= radius)
       continue;
+    ++tested;
     const spatial::TriangleRef& ref = wall_grid_.ref(k);
     const auto& mesh = walls_[ref.surface];
     const auto& tri = mesh.triangles[ref.triangle];
@@ -357,6 +368,9 @@ void DemSystem::wall_forces(std::size_t b) {
                                 kin.m_eff_kg);
   }
   wall_slot_count_[wall_buffer_][b] = static_cast<std::uint8_t>(new_count);
+  wall_cost_[b] = kCostScanned * static_cast<float>(last - first) +
+                  kCostTested * static_cast<float>(tested) +
+                  kCostContact * static_cast<float>(new_count);
   // Contacts that ended take their spring energy with them: book it as dissipated.
   for (int o = 0; o < old_count; ++o) {
     if (used[o]) continue;
@@ -365,10 +379,29 @@ void DemSystem::wall_forces(std::size_t b) {
   }
 }
 
+void DemSystem::split_threads() {
+  // From the last evaluation's contacts and wall scans (a ball new to this rank has none yet).
+  const std::size_t n = balls_.size();
+  ball_cost_.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const auto list =
+        static_cast<float>(start_[b + 1] - start_[b] + reverse_start_[b + 1] - reverse_start_[b]);
+    ball_cost_[b] = kCostBall + list +
+                    kCostContact * static_cast<float>(pair_active_count_[b].active) + wall_cost_[b];
+  }
+  thread_split_ = balanced_split(ball_cost_, thread_count());
+  split_rebuild_ = rebuilds_;
+}
+
 void DemSystem::compute_forces(bool final_kick) {
   const std::size_t n = balls_.size();
   wall_buffer_ ^= 1;
-  parallel_for(n, [&](std::size_t b) {
+  pair_active_count_.resize(n);
+  wall_cost_.resize(n, 0.0F);
+  if (thread_split_.size() != static_cast<std::size_t>(thread_count()) + 1 ||
+      thread_split_.back() != n || steps_ % kSplitInterval == 0 || split_rebuild_ != rebuilds_)
+    split_threads();
+  parallel_for_split(thread_split_, [&](std::size_t b) {
     overlap_ratio_[b] = 0.0;
     contact_omega2_[b] = 0.0;
     pair_forces(b);
@@ -384,7 +417,7 @@ void DemSystem::compute_forces(bool final_kick) {
   unsound_.resize(n);
   const Vec3 g = settings_.gravity_m_s2;
   const double half_dt = 0.5 * settings_.dt_s;
-  parallel_for(n, [&](std::size_t b) {
+  parallel_for_split(thread_split_, [&](std::size_t b) {
     if (!owned_[b]) {
       unsound_[b] = 0;  // a ghost's state is its owner's to integrate and check
       return;
@@ -424,14 +457,15 @@ void DemSystem::compute_forces(bool final_kick) {
     }
   }
   // Pairs are booked by ball i (the lower global number): a pair across a cut counts once.
+  // pair_forces counted each ball's active pairs and flagged a new impact among them.
   std::size_t pair_contacts = 0;
   pair_impacts_J_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!owned_[i]) continue;
-    for (Index k = start_[i]; k < start_[i + 1]; ++k) {
-      pair_contacts += pair_active_[k];
+    pair_contacts += pair_active_count_[i].active;
+    if (!pair_active_count_[i].impact) continue;
+    for (Index k = start_[i]; k < start_[i + 1]; ++k)
       if (pair_impact_J_[k] > 0.0) pair_impacts_J_.push_back(pair_impact_J_[k]);
-    }
   }
   wall_impacts_J_.clear();
   for (std::size_t b = 0; b < n; ++b)
@@ -471,7 +505,8 @@ bool DemSystem::ball_is_sound(std::size_t b) const {
     return false;
   if (settings_.containment_radius_m > 0.0) {
     const double r = balls_.radius_m[b];
-    if (std::hypot(x.x(), x.y()) > settings_.containment_radius_m + r ||
+    const double reach = settings_.containment_radius_m + r;  // squared: no hypot per ball-step
+    if (x.x() * x.x() + x.y() * x.y() > reach * reach ||
         x.z() < settings_.containment_z_min_m - r || x.z() > settings_.containment_z_max_m + r)
       return false;
   }
@@ -608,7 +643,7 @@ void DemSystem::book_dissipation() {
   // i's ledger; only i writes it.
   const double dt = settings_.dt_s;
   const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
-  parallel_for(balls_.size(), [&](std::size_t i) {
+  parallel_for_split(thread_split_, [&](std::size_t i) {
     if (!owned_[i]) return;  // pairs of a ghost i are booked by its owner
     double dn = 0.0, dtan = 0.0, dr = 0.0;
     const Vec3& vi = balls_.velocity_m_s[i];

@@ -252,6 +252,18 @@ class DemSystem {
   std::vector<double> contact_omega2_;
   StabilityWeights ball_ball_weights_, ball_wall_weights_;
   std::vector<double> pair_impact_J_;  // per pair: impact energy if it began this evaluation
+  struct PairCount {
+    Index active = 0;     // pairs of ball i (as the lower number) in contact
+    bool impact = false;  // one of them began this evaluation
+  };
+  std::vector<PairCount> pair_active_count_;  // per ball, from pair_forces
+  // Splitting the per-ball loops over the threads by cost (split_threads): the wall part of a
+  // ball's cost from its last wall_forces, the cost per ball, the bounds, and the rebuild count
+  // they were made at.
+  void split_threads();
+  std::vector<float> wall_cost_, ball_cost_;
+  std::vector<std::size_t> thread_split_;
+  long long split_rebuild_ = -1;
   std::vector<double> pair_impacts_J_, wall_impacts_J_;
   std::vector<Vec3> external_force_N_, external_torque_Nm_;
 

@@ -95,7 +95,10 @@ TEST(DemThreads, ResultsDoNotDependOnThreadCount) {
   const int previous = millsim::thread_count();
   const RunResult one = run(1);
   const RunResult two = run(2);
+  const RunResult three = run(3);  // more threads than cores: uneven ranges, one per thread
   millsim::set_thread_count(previous);
+  EXPECT_TRUE(bitwise_equal(one.balls.position_m, three.balls.position_m));
+  EXPECT_TRUE(bitwise_equal(one.balls.velocity_m_s, three.balls.velocity_m_s));
 
   // The run must exercise what could break determinism: contacts, walls, list rebuilds.
   EXPECT_GE(one.most_pair_contacts, 10u);
@@ -114,3 +117,31 @@ TEST(DemThreads, ResultsDoNotDependOnThreadCount) {
 }
 
 }  // namespace
+
+// The per-ball loops are split over the threads by cost (parallel_for_split): the ranges cover
+// every ball once, in order, and each holds a share of the cost within one ball's cost.
+TEST(DemThreads, BalancedSplitCoversAllItemsWithEqualShares) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> cost(1.0F, 30.0F);
+  std::vector<float> c(1367);
+  for (float& x : c) x = cost(rng);
+  for (int i = 0; i < 400; ++i) c[static_cast<std::size_t>(i)] *= 4.0F;  // the first are dearer
+  double total = 0.0;
+  for (float x : c) total += x;
+  for (int parts : {1, 2, 3, 8}) {
+    const std::vector<std::size_t> split = millsim::balanced_split(c, parts);
+    ASSERT_EQ(split.size(), static_cast<std::size_t>(parts) + 1);
+    EXPECT_EQ(split.front(), 0u);
+    EXPECT_EQ(split.back(), c.size());
+    for (int p = 0; p < parts; ++p) {
+      ASSERT_LE(split[p], split[p + 1]);
+      double share = 0.0;
+      for (std::size_t i = split[p]; i < split[p + 1]; ++i) share += c[i];
+      EXPECT_NEAR(share, total / parts, 4.0 * 30.0) << parts << " parts, range " << p;
+    }
+  }
+  // Fewer items than parts: empty ranges at the end, nothing lost.
+  const std::vector<std::size_t> few = millsim::balanced_split({1.0F, 1.0F}, 4);
+  EXPECT_EQ(few.front(), 0u);
+  EXPECT_EQ(few.back(), 2u);
+}
