@@ -17,7 +17,12 @@ expect_instability() {  # name, message fragments..., then -- and the extra argu
   while [[ "$1" != "--" ]]; do fragments+=("$1"); shift; done
   shift
   "$bin" run "$case" --out "$tmp/$name" "${base[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
-  local rc=$?
+  check_instability "$name" $? "${fragments[@]}"
+}
+
+check_instability() {  # name, exit code, message fragments... (the run wrote $tmp/$name.err)
+  local name="$1" rc="$2"; shift 2
+  local fragments=("$@")
   [[ $rc -eq 3 ]] || fail "$name: exit code $rc (expected 3): $(cat "$tmp/$name.err")"
   for f in "${fragments[@]}"; do
     grep -qF -- "$f" "$tmp/$name.err" || fail "$name: message lacks '$f': $(cat "$tmp/$name.err")"
@@ -61,4 +66,49 @@ with open(sys.argv[2], "w") as f:
 PY
 expect_instability leak "ball left the mill" "through the shell" "at t = " "mill.liner_stl" -- \
   --set "mill.liner_stl=$tmp/holed.stl"
+
+# The pulp: water alone in the mill (cases/sala/water-only.toml), from rest, the drive at once.
+water="$src/cases/sala/water-only.toml"
+wbase=(--quiet --end-time 0.5 --set drive.start_time_s=0 --set drive.ramp_time_s=0
+       --set analysis.settling_time_s=0 --set output.vtk_interval_s=0)
+expect_pulp() {  # as expect_instability, on the water-only mill
+  local name="$1"; shift
+  local fragments=()
+  while [[ "$1" != "--" ]]; do fragments+=("$1"); shift; done
+  shift
+  "$bin" run "$water" --out "$tmp/$name" "${wbase[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
+  check_instability "$name" $? "${fragments[@]}"
+}
+
+# A speed of sound of 0.5 m/s (the default is 10 x the flow speed, 26 m/s): the Tait pressure of
+# a 2 % compression is 0.7 Pa, so the water's weight (1 kPa at the bottom) squeezes it far beyond
+# the 10 % a weakly compressible fluid may deviate.
+expect_pulp pulp-density "pulp particle" "has density" "pulp.speed_of_sound_m_s" "at step" -- \
+  --set pulp.speed_of_sound_m_s=0.5
+
+# The shell and end walls hold the pulp within 3 dp instead of 0.45 dp, and a speed of sound of
+# 3 m/s (density variation allowed up to 100 %) lets the water's weight push it through the shell.
+expect_pulp pulp-leak "pulp left the mill" "passed through the shell" "at t = " \
+  "pulp.boundary_penetration_limit" "pulp.max_leaked_fraction" -- \
+  --set pulp.speed_of_sound_m_s=3 --set pulp.max_density_variation=1 \
+  --set pulp.boundary_penetration_limit=3
+# The same with up to half the pulp allowed through: the run completes, reports the count in
+# pulp_leaked and warns.
+"$bin" run "$water" --out "$tmp/pulp-leak-allowed" --quiet "${wbase[@]:3}" --end-time 0.15 \
+  --set pulp.speed_of_sound_m_s=3 --set pulp.max_density_variation=1 \
+  --set pulp.boundary_penetration_limit=3 --set pulp.max_leaked_fraction=0.5 \
+  > /dev/null 2> "$tmp/pulp-leak-allowed.err" || fail "pulp-leak-allowed: $(cat "$tmp/pulp-leak-allowed.err")"
+grep -q "pulp particles ended behind the mill's walls" "$tmp/pulp-leak-allowed.err" ||
+  fail "pulp-leak-allowed: no warning: $(cat "$tmp/pulp-leak-allowed.err")"
+/usr/bin/python3 -c 'import json,sys; n=json.load(open(sys.argv[1]))["pulp_leaked"]; sys.exit(0 if n > 0 else 1)' \
+  "$tmp/pulp-leak-allowed/summary.json" || fail "pulp-leak-allowed: pulp_leaked is 0"
+echo "pulp-leak-allowed: $(cut -c1-120 "$tmp/pulp-leak-allowed.err")"
+
+# Balls on the FE lining (cases/sala/dry-elastic.toml): balls of a soft rubber sink into it. (The
+# structure's own checks, an inverted element and a non-finite node, are provoked in
+# tests/unit/fem/system_test.cpp.)
+"$bin" run "$src/cases/sala/dry-elastic.toml" --out "$tmp/fe-overlap" --quiet "${base[@]:3}" \
+  --end-time 0.3 --set balls.youngs_modulus_Pa=1e5 > /dev/null 2> "$tmp/fe-overlap.err"
+check_instability fe-overlap $? "overlap beyond the safe fraction" "the FE structure surface" \
+  "at t = " "ball " "contact.max_overlap_fraction"
 echo "instability: each kind stops the run with its own message and exit code 3"

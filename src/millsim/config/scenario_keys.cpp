@@ -360,6 +360,11 @@ Schema build() {
              "this beyond the mill radius is put back to it): a particle more than dp/2 behind "
              "them counts in pulp_leaked, so the default holds every particle within that depth "
              "(docs/theory.md sec. 13)."));
+  s.add(real("pulp.max_leaked_fraction", "0", "-", 0.0, 1.0,
+             "The run stops (exit code 3) when more than this fraction of the pulp particles are "
+             "more than dp/2 behind the mill's shell or end walls (pulp_leaked), checked every "
+             "10 ms of simulated time: pulp leaving the mill. 0: at the first such particle. A "
+             "count within the limit is reported at the end (summary pulp_leaked, a warning)."));
   {
     KeySpec k = real("pulp.probe_points_m", "[]", "m", -1e3, 1e3,
                      "Pressure probes fixed to the mill: a flat list x, y, z, … in the mill frame "

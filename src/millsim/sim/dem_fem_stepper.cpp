@@ -1,5 +1,7 @@
 #include "millsim/sim/dem_fem_stepper.hpp"
 
+#include <fmt/format.h>
+
 #include "millsim/core/error.hpp"
 #include "millsim/core/wall_clock.hpp"
 
@@ -14,8 +16,14 @@ DemFemStepper::DemFemStepper(dem::DemSystem& dem, fem::FeSystem& fe,
 void DemFemStepper::evaluate_coupling(double t_s) {
   geometry::Surface& surface = fe_.contact_surface();
   surface.clear_forces();
-  contact_.evaluate(dem_, surface, drive_.angle_at(t_s), drive_.omega_at(t_s), dem_.dt_s(),
-                    dem_.external_force_N(), dem_.external_torque_Nm());
+  try {
+    contact_.evaluate(dem_, surface, drive_.angle_at(t_s), drive_.omega_at(t_s), dem_.dt_s(),
+                      dem_.external_force_N(), dem_.external_torque_Nm());
+  } catch (const InstabilityError& e) {
+    // The contact's diagnosis does not know the clock: name the time here.
+    throw InstabilityError(
+        fmt::format("at t = {:.6g} s (step {}): {}", t_s, dem_.steps(), e.what()));
+  }
   fe_.gather_surface_loads(surface.forces_N);  // over ranks: each share to the nodes' owners
   held_N_ = surface.forces_N;
 }

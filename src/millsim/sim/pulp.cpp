@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -243,6 +244,48 @@ std::size_t PulpModel::leaked() const {
       ++n;
   }
   return static_cast<std::size_t>(sph_->distributed() ? sph_->comm()->sum(n) : n);
+}
+
+void PulpModel::check_contained(double t_s, double max_fraction) const {
+  const std::size_t leaked_count = leaked();
+  const std::size_t total =
+      sph_->distributed()
+          ? static_cast<std::size_t>(sph_->comm()->sum(static_cast<long long>(sph_->owned_count())))
+          : sph_->fluid().size();
+  if (leaked_count == 0 ||
+      static_cast<double>(leaked_count) <= max_fraction * static_cast<double>(total))
+    return;
+  // The lowest-numbered leaked particle, found on the rank that owns it.
+  const double limit = 0.5 * sph_->settings().dp_m;
+  const sph::Fluid& f = sph_->fluid();
+  double first = std::numeric_limits<double>::infinity();
+  std::size_t at = f.size();
+  for (std::size_t a = 0; a < f.size(); ++a) {
+    const Vec3& x = f.position_m[a];
+    if (sph_->is_owned(a) && static_cast<double>(f.id[a]) < first &&
+        (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit)) {
+      first = static_cast<double>(f.id[a]);
+      at = a;
+    }
+  }
+  if (sph_->distributed()) first = sph_->comm()->min(first);
+  std::array<double, 3> where{0.0, 0.0, 0.0};
+  if (at < f.size() && static_cast<double>(f.id[at]) == first)
+    for (int d = 0; d < 3; ++d) where[static_cast<std::size_t>(d)] = f.position_m[at][d];
+  if (sph_->distributed()) sph_->comm()->sum(where);
+  const double rho = std::hypot(where[0], where[1]);
+  const bool through_shell = rho > radius_m_ + limit;
+  throw InstabilityError(fmt::format(
+      "pulp left the mill: {} of {} pulp particles ({:.3g} %, more than pulp.max_leaked_fraction "
+      "= {:.3g} %) are more than dp/2 = {:.3g} m behind the mill's shell or end walls at t = "
+      "{:.6g} s; particle {} passed through {} (at ({:.4g}, {:.4g}, {:.4g}) m, {:.4g} m from the "
+      "axis; the shell is at {:.4g} m, the end walls at z = 0 and {:.4g} m): the walls do not "
+      "hold the pulp; lower pulp.boundary_penetration_limit, reduce the time step (pulp.courant) "
+      "or refine the spacing (pulp.dp_m) (or accept a fraction: pulp.max_leaked_fraction)",
+      leaked_count, total, 100.0 * static_cast<double>(leaked_count) / static_cast<double>(total),
+      100.0 * max_fraction, limit, t_s, static_cast<long long>(first),
+      through_shell ? "the shell" : "an end wall", where[0], where[1], where[2], rho, radius_m_,
+      length_m_));
 }
 
 double PulpModel::deepest_behind_wall_m() const {

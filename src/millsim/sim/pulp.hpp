@@ -65,6 +65,10 @@ class PulpModel {
   std::vector<double> probe_pressures_Pa(double angle_rad) const;
   // Pulp particles more than dp/2 outside the drum's cylinder (radius, z range): through a wall.
   std::size_t leaked() const;
+  // Stops the run (InstabilityError) when more than max_fraction of the pulp particles have
+  // leaked (see leaked()) at time t_s, naming the lowest-numbered one, where it is and the keys
+  // to change. Over ranks every rank must call it at the same step.
+  void check_contained(double t_s, double max_fraction) const;
   // How far the deepest pulp particle is behind the drum's cylinder or end walls, m (≤ 0: none).
   double deepest_behind_wall_m() const;
   // Pulp particles more than dp/2 inside a ball (through its wall); 0 without balls.

@@ -97,6 +97,7 @@ PulpSpec pulp(const config::Config& c) {
   st.no_slip = c.boolean("pulp.no_slip");
   st.penetration_limit = c.real("pulp.penetration_limit");
   p.boundary_penetration_limit = c.real("pulp.boundary_penetration_limit");
+  p.max_leaked_fraction = c.real("pulp.max_leaked_fraction");
   st.gravity_m_s2 = Vec3(0.0, -kStandardGravity_m_s2, 0.0);
   p.probe_interval_s = c.real("pulp.probe_interval_s");
   p.probe_points_mill_m = point_list(c, "pulp.probe_points_m");

@@ -79,6 +79,8 @@ struct PulpSpec {
   // Penetration limit (dp) on the mill's outer boundary, the shell and end walls (below 0.5: a
   // particle beyond dp/2 counts in pulp_leaked).
   double boundary_penetration_limit = 0.45;
+  // The run stops when more than this fraction of the particles has leaked (0: any).
+  double max_leaked_fraction = 0.0;
   double probe_interval_s = 0.01;
   std::vector<Vec3> probe_points_mill_m, probe_points_lab_m;
 };

@@ -35,6 +35,9 @@ namespace millsim::sim {
 
 namespace {
 
+// Simulated time between checks that the pulp is inside the mill (PulpModel::check_contained).
+constexpr double kContainmentInterval_s = 0.01;
+
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : s) {
@@ -1163,6 +1166,9 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       pulp->step(dt, angle, drive_.omega_at(t));
     double torque = dem ? dem->drive_torque_Nm() : 0.0;
     if (pulp) {
+      // Pulp leaving the mill stops the run, checked each time t passes a multiple of 10 ms.
+      if (std::floor(t / kContainmentInterval_s) != std::floor((t - dt) / kContainmentInterval_s))
+        pulp->check_contained(t, s.pulp.max_leaked_fraction);
       torque += pulp->drive_torque_Nm();
       if (t > s.torque.settling_time_s) {
         rs.pulp_torque_integral_Nms += pulp->mill_torque_Nm() * dt;
