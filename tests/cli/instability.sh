@@ -87,15 +87,16 @@ expect_pulp pulp-density "pulp particle" "has density" "pulp.speed_of_sound_m_s"
   --set pulp.speed_of_sound_m_s=0.5
 
 # The shell and end walls hold the pulp within 3 dp instead of 0.45 dp, and a speed of sound of
-# 3 m/s (density variation allowed up to 100 %) lets the water's weight push it through the shell.
+# 1.5 m/s (density variation allowed up to 100 %) lets the water's weight push it through the shell
+# (at 0.04 s).
 expect_pulp pulp-leak "pulp left the mill" "passed through the shell" "at t = " \
   "pulp.boundary_penetration_limit" "pulp.max_leaked_fraction" -- \
-  --set pulp.speed_of_sound_m_s=3 --set pulp.max_density_variation=1 \
+  --set pulp.speed_of_sound_m_s=1.5 --set pulp.max_density_variation=1 \
   --set pulp.boundary_penetration_limit=3
 # The same with up to half the pulp allowed through: the run completes, reports the count in
 # pulp_leaked and warns.
-"$bin" run "$water" --out "$tmp/pulp-leak-allowed" --quiet "${wbase[@]:3}" --end-time 0.15 \
-  --set pulp.speed_of_sound_m_s=3 --set pulp.max_density_variation=1 \
+"$bin" run "$water" --out "$tmp/pulp-leak-allowed" --quiet "${wbase[@]:3}" --end-time 0.06 \
+  --set pulp.speed_of_sound_m_s=1.5 --set pulp.max_density_variation=1 \
   --set pulp.boundary_penetration_limit=3 --set pulp.max_leaked_fraction=0.5 \
   > /dev/null 2> "$tmp/pulp-leak-allowed.err" || fail "pulp-leak-allowed: $(cat "$tmp/pulp-leak-allowed.err")"
 grep -q "pulp particles ended behind the mill's walls" "$tmp/pulp-leak-allowed.err" ||
@@ -104,11 +105,14 @@ grep -q "pulp particles ended behind the mill's walls" "$tmp/pulp-leak-allowed.e
   "$tmp/pulp-leak-allowed/summary.json" || fail "pulp-leak-allowed: pulp_leaked is 0"
 echo "pulp-leak-allowed: $(cut -c1-120 "$tmp/pulp-leak-allowed.err")"
 
-# Balls on the FE lining (cases/sala/dry-elastic.toml): balls of a soft rubber sink into it. (The
+# Balls on the FE lining (cases/sala/dry-elastic.toml): balls of a soft rubber sink into it. The
+# lining is made 100 times softer than steel (E = 2 GPa) for a 10 times longer structure step, so
+# that the test runs in a second; the overlap is the balls'. (The
 # structure's own checks, an inverted element and a non-finite node, are provoked in
 # tests/unit/fem/system_test.cpp.)
 "$bin" run "$src/cases/sala/dry-elastic.toml" --out "$tmp/fe-overlap" --quiet "${base[@]:3}" \
-  --end-time 0.3 --set balls.youngs_modulus_Pa=1e5 > /dev/null 2> "$tmp/fe-overlap.err"
+  --end-time 0.3 --set balls.youngs_modulus_Pa=1e5 --set structure.lining.youngs_modulus_Pa=2e9 \
+  --set structure.lifters.youngs_modulus_Pa=2e9 > /dev/null 2> "$tmp/fe-overlap.err"
 check_instability fe-overlap $? "overlap beyond the safe fraction" "the FE structure surface" \
   "at t = " "ball " "contact.max_overlap_fraction"
 echo "instability: each kind stops the run with its own message and exit code 3"
