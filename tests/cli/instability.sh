@@ -12,11 +12,18 @@ base=(--quiet --end-time 1 --set charge.filling_fraction=0.05 --set drive.start_
       --set drive.ramp_time_s=0 --set analysis.settling_time_s=0 --set output.vtk_interval_s=0)
 
 expect_instability() {  # name, message fragments..., then -- and the extra arguments
+  run_and_check "$case" base "$@"
+}
+
+run_and_check() {  # scenario, name of its base-argument array, then as expect_instability
+  local scenario="$1"
+  local -n base_args="$2"
+  shift 2
   local name="$1"; shift
   local fragments=()
   while [[ "$1" != "--" ]]; do fragments+=("$1"); shift; done
   shift
-  "$bin" run "$case" --out "$tmp/$name" "${base[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
+  "$bin" run "$scenario" --out "$tmp/$name" "${base_args[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
   check_instability "$name" $? "${fragments[@]}"
 }
 
@@ -72,12 +79,7 @@ water="$src/cases/sala/water-only.toml"
 wbase=(--quiet --end-time 0.5 --set drive.start_time_s=0 --set drive.ramp_time_s=0
        --set analysis.settling_time_s=0 --set output.vtk_interval_s=0)
 expect_pulp() {  # as expect_instability, on the water-only mill
-  local name="$1"; shift
-  local fragments=()
-  while [[ "$1" != "--" ]]; do fragments+=("$1"); shift; done
-  shift
-  "$bin" run "$water" --out "$tmp/$name" "${wbase[@]}" "$@" > /dev/null 2> "$tmp/$name.err"
-  check_instability "$name" $? "${fragments[@]}"
+  run_and_check "$water" wbase "$@"
 }
 
 # A speed of sound of 0.5 m/s (the default is 10 x the flow speed, 26 m/s): the Tait pressure of
