@@ -231,18 +231,18 @@ std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
   return sph_->sample_pressure_Pa(points);
 }
 
+bool PulpModel::is_leaked(const Vec3& x) const {
+  const double limit = 0.5 * sph_->settings().dp_m;
+  return std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit;
+}
+
 std::size_t PulpModel::leaked() const {
   // SPH places a wall only to within half a spacing (Adami's wall lies half way between the
   // fluid and the first boundary particles, and the fluid starts on the lattice up to the
   // surface): a particle counts as through the wall when more than dp/2 behind it.
-  const double limit = 0.5 * sph_->settings().dp_m;
   long long n = 0;
-  for (std::size_t a = 0; a < sph_->fluid().size(); ++a) {
-    const Vec3& x = sph_->fluid().position_m[a];
-    if (sph_->is_owned(a) &&
-        (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit))
-      ++n;
-  }
+  for (std::size_t a = 0; a < sph_->fluid().size(); ++a)
+    if (sph_->is_owned(a) && is_leaked(sph_->fluid().position_m[a])) ++n;
   return static_cast<std::size_t>(sph_->distributed() ? sph_->comm()->sum(n) : n);
 }
 
@@ -262,8 +262,7 @@ void PulpModel::check_contained(double t_s, double max_fraction) const {
   std::size_t at = f.size();
   for (std::size_t a = 0; a < f.size(); ++a) {
     const Vec3& x = f.position_m[a];
-    if (sph_->is_owned(a) && static_cast<double>(f.id[a]) < first &&
-        (std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit)) {
+    if (sph_->is_owned(a) && static_cast<double>(f.id[a]) < first && is_leaked(x)) {
       first = static_cast<double>(f.id[a]);
       at = a;
     }

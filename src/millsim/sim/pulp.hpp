@@ -79,6 +79,8 @@ class PulpModel {
  private:
   // The shell's and end walls' triangles get the boundary's penetration limit (pulp.cpp).
   void hold_pulp_inside_boundary(double boundary_limit);
+  // More than dp/2 outside the drum's cylinder (radius, z range): the criterion of leaked().
+  bool is_leaked(const Vec3& x) const;
   std::vector<geometry::TriangleMesh> body_;   // mill frame
   std::vector<geometry::Surface> surfaces_;    // lab frame, current (the rigid walls)
   std::unique_ptr<coupling::SphFemCoupling> structure_;
