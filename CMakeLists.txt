@@ -42,7 +42,7 @@ target_link_libraries(millsim_lib PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog n
                                          OpenMP::OpenMP_CXX MPI::MPI_CXX PkgConfig::TOMLPP ZLIB::ZLIB)
 
 if(MILLSIM_BUILD_APP)
-  add_executable(millsim app/main.cpp)
+  add_executable(millsim app/main.cpp app/progress.cpp)
   target_compile_options(millsim PRIVATE ${MILLSIM_WARNINGS})
   target_link_libraries(millsim PRIVATE millsim_lib CLI11::CLI11)
   target_compile_definitions(millsim PRIVATE MILLSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")

@@ -24,6 +24,7 @@
 #include "millsim/sim/simulation.hpp"
 #include "millsim/sim/verification.hpp"
 #include "millsim/study/runner.hpp"
+#include "progress.hpp"
 
 namespace {
 
@@ -462,6 +463,7 @@ int millsim_main(int argc, char** argv) {
     millsim::sim::RunOptions options;
     options.out_dir = sim.scenario().output.directory;
     options.progress = !quiet && root;
+    options.report = millsim::app::print_progress;
     options.stop_requested = &g_stop;
     nlohmann::json summary;
     try {

@@ -35,7 +35,7 @@ assert set(s["pulp_pressure_mean_Pa"]) == {"bottom", "pm0"}, s["pulp_pressure_me
 # that hydrostatic head.
 assert 500 < s["pulp_pressure_mean_Pa"]["bottom"] < 4000, s["pulp_pressure_mean_Pa"]
 assert math.isfinite(s["torque_pulp_share_Nm"])
-assert set(s["time_split_s"]) == {"dem", "sph", "sph_dem_coupling"}, s["time_split_s"]
+assert set(s["time_split_s"]) == {"balls", "pulp", "pulp_on_balls"}, s["time_split_s"]
 pvd = open(f"{d}/series.pvd").read()
 for kind in ["balls", "pulp", "mill"]:
     frames = re.findall(rf'file="(vtk/{kind}_\d+\.vtp)"', pvd)
@@ -75,7 +75,7 @@ assert 500 < s["pulp_pressure_mean_Pa"]["bottom"] < 4000, s["pulp_pressure_mean_
 # Balls, pulp and structure together: the coupled balance to 1 % of the work supplied (the
 # 10 ms run starts with the pulp settling onto the charge).
 assert abs(s["energy_balance_error"]) < 0.01, s["energy_balance_error"]
-assert set(s["time_split_s"]) == {"dem", "fem", "dem_fem_coupling", "sph", "sph_dem_fem_coupling"}, s["time_split_s"]
+assert set(s["time_split_s"]) == {"balls", "structure", "pulp", "balls_on_structure", "pulp_on_balls", "pulp_on_structure"}, s["time_split_s"]
 rows = list(csv.reader(open(f"{d}/probes.csv")))
 assert rows[0][:3] == ["time_s", "bottom_pressure_Pa", "pm0_pressure_Pa"], rows[0]
 assert "lifter0_top_von_mises_Pa" in rows[0], rows[0]

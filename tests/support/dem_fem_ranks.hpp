@@ -24,7 +24,7 @@
 #include "millsim/coupling/dem_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
-#include "millsim/sim/dem_fem_stepper.hpp"
+#include "dem_fem_pair.hpp"
 
 namespace millsim::test {
 
@@ -34,7 +34,7 @@ struct BallsOnPlate {
   std::unique_ptr<fem::FeSystem> fe;
   std::unique_ptr<dem::DemSystem> dem;
   std::unique_ptr<coupling::DemFemContact> contact;
-  std::unique_ptr<sim::DemFemStepper> stepper;
+  std::unique_ptr<test::DemFemPair> stepper;
   Vec3 gravity_ = Vec3::Zero();
 
   BallsOnPlate() {
@@ -94,12 +94,9 @@ struct BallsOnPlate {
 
   void run(long steps) {
     fe->initialise(0.0, 0.0);
-    const int substeps =
-        std::max(1, static_cast<int>(std::ceil(dem->dt_s() / fe->stable_dt_s() - 1e-9)));
-    stepper =
-        std::make_unique<sim::DemFemStepper>(*dem, *fe, *contact, sim::DriveProfile{}, substeps);
-    stepper->initialise(0.0);
-    for (long s = 0; s < steps; ++s) stepper->step(static_cast<double>(s) * dem->dt_s());
+    stepper = std::make_unique<test::DemFemPair>(*dem, *fe, *contact);
+    stepper->initialise();
+    for (long s = 0; s < steps; ++s) stepper->step();
   }
 };
 

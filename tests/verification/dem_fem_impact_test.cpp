@@ -24,7 +24,7 @@
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
-#include "millsim/sim/dem_fem_stepper.hpp"
+#include "../support/dem_fem_pair.hpp"
 
 namespace millsim {
 namespace {
@@ -100,8 +100,8 @@ Impact drop_on_block(int n, double dt_dem_s, bool lockstep) {
   const dem::PairLaw law = steel_law(1.0);
   dem::DemSystem dem(std::move(balls), law, law, {}, ds);
   coupling::DemFemContact contact(law, fe.contact_surface(), 1, kRadius_m);
-  sim::DemFemStepper stepper(dem, fe, contact, sim::DriveProfile{}, r.substeps);
-  stepper.initialise(0.0);
+  test::DemFemPair stepper(dem, fe, contact);
+  stepper.initialise();
 
   auto momentum = [&] {
     Vec3 p = dem.balls().mass_kg[0] * dem.balls().velocity_m_s[0];
@@ -116,7 +116,7 @@ Impact drop_on_block(int n, double dt_dem_s, bool lockstep) {
   double t = 0.0;
   int contact_steps = 0;
   while (t < 1e-3) {
-    stepper.step(t);
+    stepper.step();
     t += dt;
     const double f = contact.force_on_surface_N().norm();
     if (f > 0.0) {
@@ -224,12 +224,11 @@ TEST(DemFemStatic, BallRestingOnPlateWeighsItsWeight) {
   const dem::PairLaw law = steel_law(0.3);
   dem::DemSystem dem(std::move(balls), law, law, {}, ds);
   coupling::DemFemContact contact(law, fe.contact_surface(), 1, kRadius_m);
-  const int substeps = std::max(1, static_cast<int>(std::ceil(ds.dt_s / fe.stable_dt_s())));
-  sim::DemFemStepper stepper(dem, fe, contact, sim::DriveProfile{}, substeps);
-  stepper.initialise(0.0);
+  test::DemFemPair stepper(dem, fe, contact);
+  stepper.initialise();
   double t = 0.0;
   while (t < 0.03) {
-    stepper.step(t);
+    stepper.step();
     t += ds.dt_s;
   }
   const double weight = dem.balls().mass_kg[0] * kStandardGravity_m_s2;

@@ -3,13 +3,21 @@
 #pragma once
 
 #include <filesystem>
+#include <array>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "millsim/analysis/torque_meter.hpp"
 
 namespace millsim::io {
 
-// Columns time_s,angle_deg,torque_Nm; angle_deg is the mill angle wrapped to [0, 360).
+// The columns of torque.csv and torque_full.csv, and one row: the mill angle in degrees wrapped to
+// [0, 360) for either sense of rotation. Every writer of those files uses these two.
+const std::vector<std::string>& torque_csv_columns();
+std::array<double, 3> torque_csv_row(double time_s, double angle_rad, double torque_Nm);
+
+// torque.csv from samples (millsim post).
 void write_torque_samples(const std::filesystem::path& path,
                           std::span<const analysis::TorqueSample> samples);
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "millsim/core/types.hpp"
@@ -74,6 +75,15 @@ struct PvdEntry {
   std::string file;  // relative to the folder of the .pvd file
   std::string part;  // e.g. "balls", "pulp", "structure": one block per part in ParaView
 };
+
+// The member list of a PVD series entry for checkpoints (io/archive.hpp).
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, PvdEntry>
+void members(A& a, S& e) {
+  a.field("time_s", e.time_s);
+  a.field("file", e.file);
+  a.field("part", e.part);
+}
 
 // The series.pvd of a run. Every add() rewrites the whole file atomically, so the series on disk is
 // always complete and lists only frames that were fully written.

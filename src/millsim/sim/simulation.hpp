@@ -1,5 +1,5 @@
-// A Simulation: the dry mill built from a Scenario (drum, charge, DEM), the step loop with the
-// prescribed drive, and the run's outputs (torque, energy, VTK, summary).
+// A Simulation: the mill a Scenario describes, built (balls, FE structure, pulp and their
+// couplings), and run through the Scheduler with its observers into a run folder.
 #pragma once
 
 #include <atomic>
@@ -10,6 +10,9 @@
 #include <optional>
 
 #include "millsim/core/comm.hpp"
+#include <functional>
+
+#include "millsim/analysis/structure_probes.hpp"
 #include "millsim/coupling/dem_fem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/fem/system.hpp"
@@ -17,7 +20,6 @@
 #include "millsim/sim/drive.hpp"
 #include "millsim/sim/pulp.hpp"
 #include "millsim/sim/scenario.hpp"
-#include "millsim/sim/sph_dem_stepper.hpp"
 
 namespace millsim::sim {
 
@@ -52,13 +54,7 @@ struct BuildInfo {
   double pulp_ball_resolution = 0.0;
 };
 
-// A structure probe: the element (stress, strain) and node (acceleration) nearest its point.
-struct Probe {
-  std::string name;
-  Vec3 point_m = Vec3::Zero();  // mill frame at t = 0
-  std::size_t element = 0;
-  Index node = 0;
-};
+using Probe = analysis::StructureProbe;
 
 // The charge over slabs along the axis (runs over ranks): where the cuts lie, and how many balls
 // each slab owns and holds as ghosts at the start.
@@ -76,9 +72,21 @@ struct SlabLoad {
   double structure_halo_m = 0.0;
 };
 
+// Where a run stands, for its progress display (the command line prints it).
+struct Progress {
+  enum class Stage { settling, running, done };
+  Stage stage = Stage::running;
+  double t_s = 0.0, end_time_s = 0.0;  // simulated time reached, and its end
+  double fraction = 0.0;               // of the run's steps done
+  double steps_per_s = 0.0;            // run steps per wall-clock second (running)
+  double eta_s = 0.0;                  // wall-clock time left (running)
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = true;
+  // Called every output.progress_interval_s of wall-clock time and at the end, if progress.
+  std::function<void(const Progress&)> report;
   const std::atomic<bool>* stop_requested = nullptr;  // set by a signal handler: stop cleanly
 };
 
@@ -141,6 +149,8 @@ class Simulation {
   bool structure_settled_ = false;   // the charge settled on the FE structure before the pulp
   int pulp_dem_steps_ = 0;           // the wet mill: DEM steps per SPH step
   std::optional<Checkpoint> resume_;
+  // The summary's keys of what the scenario built (the parts add their results).
+  void summarise_build(nlohmann::json& j) const;
 };
 
 // Measured cost of one ball-step on one core of the reference machine, used for estimates.

@@ -1,4 +1,4 @@
-// Verification of the pulp-ball coupling (coupling/sph_dem, sim/sph_dem_stepper): buoyancy of a
+// Verification of the pulp-ball coupling (coupling/sph_dem, stepped by sim/scheduler): buoyancy of a
 // ball held fixed, the depth a floating ball settles at, and the momentum of a ball and the fluid
 // together. docs/theory.md sec. 14 gives the set-ups and their references.
 #include <fmt/format.h>
@@ -13,7 +13,7 @@
 #include "millsim/coupling/sph_dem.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/geometry/box.hpp"
-#include "millsim/sim/sph_dem_stepper.hpp"
+#include "millsim/sim/balls_in_fluid.hpp"
 #include "millsim/sim/verification.hpp"
 #include "millsim/sph/lattice.hpp"
 
@@ -229,9 +229,7 @@ Report ball_floating(double spacings) {
   const int n = 2;
   dem::DemSystem dem =
       free_balls(balls, dt / n, st.gravity_m_s2, lo - Vec3::Constant(D), hi + Vec3::Constant(D));
-  dem.set_wall_motion(0.0, 0.0);
-  dem.initialise();
-  SphDemStepper stepper(dem, *t.sph, *t.coupling, n);
+  BallsInFluid stepper(dem, *t.sph, *t.coupling, n);
   stepper.initialise();
   const double end_s = 1.2, measure_s = 0.3;
   const long steps = std::lround(end_s / dt) * n;
@@ -239,8 +237,7 @@ Report ball_floating(double spacings) {
   long samples = 0;
   std::size_t inside = 0;
   for (long k = 0; k < steps; ++k) {
-    stepper.step(0.0, 0.0, {});
-    if (!stepper.sph_stepped()) continue;
+    if (!stepper.step()) continue;
     const double time = static_cast<double>(k + 1) * dt / n;
     inside = std::max(inside, t.coupling->fluid_inside(t.sph->fluid().position_m, dem.balls(), 0.5 * dp));
     if (time < end_s - measure_s) continue;
@@ -297,9 +294,7 @@ Report ball_momentum(double spacings) {
   const int n = 4;
   dem::DemSystem dem = free_balls(balls, dt / n, Vec3::Zero(), lo - Vec3::Constant(W),
                                   hi + Vec3::Constant(W));
-  dem.set_wall_motion(0.0, 0.0);
-  dem.initialise();
-  SphDemStepper stepper(dem, *t.sph, *t.coupling, n);
+  BallsInFluid stepper(dem, *t.sph, *t.coupling, n);
   stepper.initialise();
   auto momentum = [&] {
     const dem::Balls& b = dem.balls();
@@ -311,8 +306,7 @@ Report ball_momentum(double spacings) {
   std::size_t inside = 0;
   const long sph_steps = 300;
   for (long k = 0; k < sph_steps * n; ++k) {
-    stepper.step(0.0, 0.0, {});
-    if (!stepper.sph_stepped()) continue;
+    if (!stepper.step()) continue;
     worst = std::max(worst, (momentum() - p0).norm() / scale);
     inside = std::max(inside, t.coupling->fluid_inside(t.sph->fluid().position_m, dem.balls(), 0.5 * dp));
   }
@@ -415,9 +409,7 @@ SettlingResult run_settling(const Settling& c, double spacings) {
   const Vec3 g_ball(0.0, -g * excess / c.rho_ball_kg_m3, 0.0);
   dem::DemSystem dem =
       free_balls(balls, dt / n, g_ball, lo - Vec3::Constant(D), hi + Vec3::Constant(D));
-  dem.set_wall_motion(0.0, 0.0);
-  dem.initialise();
-  SphDemStepper stepper(dem, *t.sph, *t.coupling, n);
+  BallsInFluid stepper(dem, *t.sph, *t.coupling, n);
   const auto t0 = WallClock::now();
   stepper.initialise();
   SettlingResult r;
@@ -429,8 +421,7 @@ SettlingResult run_settling(const Settling& c, double spacings) {
   const double window_start_s = c.end_s - c.window_s, middle_s = c.end_s - 0.5 * c.window_s;
   long in_window = 0, in_first = 0;
   for (long k = 0; k < r.steps * n; ++k) {
-    stepper.step(0.0, 0.0, {});
-    if (!stepper.sph_stepped()) continue;
+    if (!stepper.step()) continue;
     const double time = static_cast<double>(k + 1) * dt / n;
     const dem::Balls& b = dem.balls();
     const double speed = -b.velocity_m_s[0][1];

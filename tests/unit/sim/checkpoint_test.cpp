@@ -14,6 +14,8 @@
 #include "millsim/config/config.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/dem/state_fields.hpp"
+#include "millsim/io/archive.hpp"
 #include "millsim/io/files.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
@@ -142,7 +144,7 @@ TEST_P(CoupledRestart, ResumedRunEqualsUninterruptedRunBitForBit) {
     run(first, dir);
   }
   Checkpoint c = millsim::sim::read_latest_checkpoint(dir);
-  ASSERT_TRUE(c.has_contact);
+  ASSERT_TRUE(c.has("balls_on_structure"));
   millsim::set_thread_count(GetParam());
   Simulation second(millsim::sim::build_scenario(
       millsim::sim::resume_config(c, {"run.end_time_s=" + std::to_string(t_end)})));
@@ -174,12 +176,16 @@ TEST(Checkpoint, StateSurvivesTheFileExactly) {
   run(sim, dir);
   const Checkpoint c = millsim::sim::read_checkpoint(dir / millsim::sim::kCheckpointFile);
   const millsim::dem::DemState now = sim.dem().state();
-  expect_same_balls(c.dem.balls, now.balls);
-  EXPECT_EQ(c.dem.partner, now.partner);
-  EXPECT_EQ(c.dem.steps, now.steps);
-  EXPECT_EQ(c.dem.pair_active, now.pair_active);
-  EXPECT_EQ(c.dem.wall_slot_count, now.wall_slot_count);
-  EXPECT_EQ(c.run.step, now.steps);
+  millsim::io::ByteReader bytes(c.bytes_of("balls"), "balls");
+  millsim::io::ArchiveReader archive(bytes);
+  millsim::dem::DemState saved;
+  archive.field("dem", saved);
+  expect_same_balls(saved.balls, now.balls);
+  EXPECT_EQ(saved.partner, now.partner);
+  EXPECT_EQ(saved.steps, now.steps);
+  EXPECT_EQ(saved.pair_active, now.pair_active);
+  EXPECT_EQ(saved.wall_slot_count, now.wall_slot_count);
+  EXPECT_EQ(c.clock.step, now.steps);
   EXPECT_EQ(c.scenario_text, sim.scenario().canonical_text);
   fs::remove_all(dir);
 }
@@ -199,7 +205,7 @@ TEST(Checkpoint, ADamagedLatestFallsBackToThePreviousOne) {
   bytes[bytes.size() / 2] ^= 0x01;
   millsim::io::write_file_atomic(dir / millsim::sim::kCheckpointFile, bytes);
   const Checkpoint c = millsim::sim::read_latest_checkpoint(dir);
-  EXPECT_EQ(c.run.step, previous.run.step);
+  EXPECT_EQ(c.clock.step, previous.clock.step);
   EXPECT_LT(c.time_s, 0.1);
   fs::remove_all(dir);
 }

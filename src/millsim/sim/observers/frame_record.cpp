@@ -1,0 +1,96 @@
+#include <fmt/format.h>
+
+#include "millsim/core/constants.hpp"
+#include "millsim/sim/observers/observers.hpp"
+
+namespace millsim::sim {
+
+void FrameRecord::open() {
+  series_ = std::make_unique<io::PvdSeries>(p_.folder / "series.pvd", entries_);
+  if (p_.folder.continues()) series_->write();  // forget frames written after the checkpoint
+}
+
+void FrameRecord::start() {
+  if (p_.scenario.output.vtk_interval_s <= 0) return;
+  write_frame(0.0);
+  next_frame_s_ = p_.scenario.output.vtk_interval_s;
+}
+
+void FrameRecord::observe(double t_s, double /*angle_rad*/, bool /*outer_stepped*/) {
+  const double interval = p_.scenario.output.vtk_interval_s;
+  if (interval > 0 && t_s >= next_frame_s_ - 1e-12) {
+    write_frame(t_s);
+    next_frame_s_ += interval;
+  }
+}
+
+void FrameRecord::finish(double t_s) {
+  if (p_.scenario.output.vtk_interval_s > 0 && frame_ > 0) write_frame(t_s);
+}
+
+// One frame: the structure, the pulp with the mill's surfaces and their load, the balls, and
+// without the pulp the rigid mill's surfaces turned to the angle.
+void FrameRecord::write_frame(double t_s) {
+  if (p_.structure) series_->add(t_s, write_structure(p_.drive.angle_at(t_s)), "structure");
+  if (p_.pulp) {
+    const auto [pulp_name, mill_name] = write_pulp();
+    series_->add(t_s, pulp_name, "pulp");
+    series_->add(t_s, mill_name, "mill");
+  }
+  if (p_.balls) {
+    series_->add(t_s, write_balls(), "balls");
+    if (!p_.pulp) series_->add(t_s, write_rigid_mill(), "mill");
+  }
+  ++frame_;
+}
+
+std::string FrameRecord::write_balls() const {
+  const bool spread = p_.comm.size() > 1;
+  const dem::DemSystem& dem = p_.balls->dem();
+  const dem::Balls gathered = spread ? dem.gather_balls() : dem::Balls{};
+  const dem::Balls& b = spread ? gathered : dem.balls();
+  std::vector<Vec3> contact_force(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i)
+    contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);
+  const std::string name = fmt::format("vtk/balls_{:06}.vtp", frame_);
+  io::write_vtp_points(p_.folder / name, b.position_m, {{"radius_m", b.radius_m}},
+                       {{"velocity_m_s", b.velocity_m_s},
+                        {"omega_rad_s", b.omega_rad_s},
+                        {"contact_force_N", contact_force}});
+  return name;
+}
+
+// The mill surfaces, turned to the current angle, as one polydata.
+std::string FrameRecord::write_rigid_mill() const {
+  const dem::DemSystem& dem = p_.balls->dem();
+  const Mat3 rot = dem::rotation_z(dem.wall_angle_rad());
+  std::vector<Vec3> nodes;
+  std::vector<geometry::Triangle> tris;
+  std::vector<double> part;
+  for (std::size_t w = 0; w < dem.walls_body_frame().size(); ++w) {
+    const auto& m = dem.walls_body_frame()[w];
+    const Index base = static_cast<Index>(nodes.size());
+    for (const Vec3& p : m.nodes_m) {
+      nodes.push_back(rot * p);
+      part.push_back(static_cast<double>(w));
+    }
+    for (const auto& t3 : m.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
+  }
+  const std::string name = fmt::format("vtk/mill_{:06}.vtp", frame_);
+  io::write_vtp_surface(p_.folder / name, nodes, tris, {{"surface_id", part}});
+  return name;
+}
+
+void FrameRecord::save(io::ArchiveWriter& a) const {
+  a.field("frame", frame_);
+  a.field("next_frame_s", next_frame_s_);
+  a.field("series", series_ ? series_->entries() : entries_);
+}
+
+void FrameRecord::load(io::ArchiveReader& a) {
+  a.field("frame", frame_);
+  a.field("next_frame_s", next_frame_s_);
+  a.field("series", entries_);
+}
+
+}  // namespace millsim::sim
