@@ -53,7 +53,7 @@ import compare_runs as c
 out, ref = sys.argv[1], sys.argv[2]
 large = c.large_files(out)
 for n in sorted(os.listdir(out)):
-    if os.path.isfile(os.path.join(out, n)) and n not in c.SKIP_FILES and n not in large:
+    if os.path.isfile(os.path.join(out, n)) and not c.skipped(n) and n not in large:
         shutil.copy(os.path.join(out, n), os.path.join(ref, n))
 open(os.path.join(ref, "large.sha256"), "w").write(c.large_hashes(out))
 PY

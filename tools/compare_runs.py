@@ -15,14 +15,19 @@ import sys
 TIMING_KEYS = {"wall_time_s", "threads", "time_split_s", "ball_steps_per_s",
                "element_steps_per_s", "pulp_particle_steps_per_s"}
 # Files written by the run that depend on the wall clock, or are not results.
-SKIP_FILES = {"checkpoint.bin", "checkpoint.prev.bin", "stdout.txt", "stderr.txt"}
+SKIP_FILES = {"stdout.txt", "stderr.txt"}
 LARGE_BYTES = 256 * 1024
+
+
+def skipped(name):
+    """Checkpoints (of every rank) hold the wall-clock time; the logs are not results."""
+    return name in SKIP_FILES or name.startswith("checkpoint")
 
 
 def large_files(run_dir):
     """The run's files kept as hashes: every VTK file and every other file over LARGE_BYTES."""
     names = [n for n in sorted(os.listdir(run_dir))
-             if n not in SKIP_FILES and os.path.isfile(os.path.join(run_dir, n))
+             if not skipped(n) and os.path.isfile(os.path.join(run_dir, n))
              and os.path.getsize(os.path.join(run_dir, n)) > LARGE_BYTES]
     vtk = os.path.join(run_dir, "vtk")
     names += [f"vtk/{n}" for n in sorted(os.listdir(vtk))] if os.path.isdir(vtk) else []
@@ -57,7 +62,7 @@ def summary_differences(a, b, path=""):
 def compare(ref_dir, run_dir):
     problems = []
     for name in sorted(os.listdir(ref_dir)):
-        if name in SKIP_FILES:
+        if skipped(name):
             continue
         ref_path = os.path.join(ref_dir, name)
         if name == "large.sha256":
@@ -76,7 +81,7 @@ def compare(ref_dir, run_dir):
         elif open(ref_path, "rb").read() != open(run_path, "rb").read():
             problems.append(f"{name}: differs")
     for name in sorted(os.listdir(run_dir)):
-        if name not in SKIP_FILES and name != "vtk" and not name.startswith(".") and \
+        if not skipped(name) and name != "vtk" and not name.startswith(".") and \
                 name not in large_files(run_dir) and not os.path.exists(os.path.join(ref_dir, name)):
             problems.append(f"{name}: new file, not in the reference")
     return problems
