@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "millsim/fem/mesh.hpp"
+
 namespace millsim::fem {
 
 namespace {
@@ -207,10 +209,8 @@ std::array<double, 8> hex_lumped_mass_kg(const std::array<Vec3, 8>& X, double de
 }
 
 double hex_characteristic_length_m(const std::array<Vec3, 8>& x) {
-  static constexpr int kFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   double area_max = 0.0;
-  for (const auto& f : kFaces) {
+  for (const auto& f : kHexFaces) {
     // Area of a (possibly warped) quadrilateral: half the norm of the cross product of its
     // diagonals.
     const double area = 0.5 * (x[f[2]] - x[f[0]]).cross(x[f[3]] - x[f[1]]).norm();
@@ -222,9 +222,8 @@ double hex_characteristic_length_m(const std::array<Vec3, 8>& x) {
 
 double tet_characteristic_length_m(const std::array<Vec3, 4>& x) {
   const double volume = (x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0])) / 6.0;
-  static constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   double area_max = 0.0;
-  for (const auto& f : kFaces)
+  for (const auto& f : kTetFaces)
     area_max = std::max(area_max, 0.5 * (x[f[1]] - x[f[0]]).cross(x[f[2]] - x[f[0]]).norm());
   return area_max > 0.0 ? 3.0 * std::max(volume, 0.0) / area_max : 0.0;  // smallest height
 }

@@ -1,62 +1,21 @@
-// A finite-element mesh of the mill structure in its reference (undeformed) configuration: nodes,
-// 8-node hexahedra and 4-node tetrahedra, the region each element belongs to, and the named node
-// and face sets (driven surface, contact surfaces) the drive and the couplings use.
+// The finite-element mesh of the mill structure: the volume mesh of geometry/volume_mesh.hpp
+// (nodes, hexahedra and tetrahedra, regions, the driven and contact face sets), named here as
+// the FE code reads it.
 #pragma once
 
-#include <array>
-#include <map>
-#include <string>
-#include <vector>
-
-#include "millsim/core/types.hpp"
+#include "millsim/geometry/volume_mesh.hpp"
 
 namespace millsim::fem {
 
-// Node order of a hexahedron: the Gmsh and VTK order. Nodes 0-3 are the face at natural coordinate
-// zeta = -1, counter-clockwise seen from zeta = +1 (from the element's inside), nodes 4-7 the face
-// at zeta = +1 over them: natural coordinates (-1,-1,-1), (1,-1,-1), (1,1,-1), (-1,1,-1),
-// (-1,-1,1), (1,-1,1), (1,1,1), (-1,1,1). A valid element has a positive Jacobian everywhere.
-using Hex8 = std::array<Index, 8>;
-// Node order of a tetrahedron: the Gmsh and VTK order, with (x1-x0) . ((x2-x0) x (x3-x0)) > 0.
-using Tet4 = std::array<Index, 4>;
-
-// What a group of elements is: it selects the material (the lining is steel, the lifters may be
-// rubber) and the results reported per region (lifter_von_mises_max_Pa).
-enum class Region { lining, lifter };
-
-// A boundary face of the solid: a quadrilateral (hexahedron face) or a triangle (tetrahedron face;
-// node 3 is -1). Nodes run counter-clockwise seen from outside the solid, so the right-hand normal
-// points out of the solid, into the space balls and pulp occupy.
-struct Face {
-  std::array<Index, 4> nodes{-1, -1, -1, -1};
-  bool is_triangle() const { return nodes[3] < 0; }
-};
-
-struct Mesh {
-  std::vector<Vec3> nodes_m;  // reference positions, mill body frame (axis +z, origin on the axis)
-
-  std::vector<Hex8> hexes;
-  std::vector<Region> hex_region;  // one per hexahedron
-  std::vector<int> hex_lifter;     // lifter number for Region::lifter, -1 for the lining
-
-  std::vector<Tet4> tets;
-  std::vector<Region> tet_region;
-  std::vector<int> tet_lifter;
-
-  // Named face sets. "driven": the outer surface bolted to the shell, whose nodes follow the
-  // prescribed rotation. "contact" (optional): the surfaces balls and pulp touch; without it the
-  // whole free boundary except "driven" is the contact surface. "axial_symmetry" (optional):
-  // faces on a plane normal to the mill axis (z) across which the structure continues by
-  // symmetry: their nodes keep their axial coordinate (a roller support, u_z = 0), so a slice
-  // of a long structure deforms in plane strain.
-  std::map<std::string, std::vector<Face>> face_sets;
-
-  std::size_t node_count() const { return nodes_m.size(); }
-  std::size_t element_count() const { return hexes.size() + tets.size(); }
-};
-
-inline constexpr const char* kDrivenSet = "driven";
-inline constexpr const char* kContactSet = "contact";
-inline constexpr const char* kAxialSymmetrySet = "axial_symmetry";
+using Mesh = geometry::VolumeMesh;
+using geometry::Face;
+using geometry::Hex8;
+using geometry::kAxialSymmetrySet;
+using geometry::kContactSet;
+using geometry::kDrivenSet;
+using geometry::kHexFaces;
+using geometry::kTetFaces;
+using geometry::Region;
+using geometry::Tet4;
 
 }  // namespace millsim::fem

@@ -18,14 +18,7 @@ namespace millsim::fem {
 // inverted, flat or folded, not merely distorted ones.
 inline constexpr double kMinJacobianRatio = 1e-8;
 
-// The tags a mesh's nodes and elements have in the file it was read from (Gmsh tags, 1-based and
-// possibly sparse), quoted next to the 0-based indices in error messages so that a user can find
-// the element in the mesher. Empty vectors: no file tags.
-struct SourceTags {
-  std::vector<std::uint64_t> node;  // one per mesh node
-  std::vector<std::uint64_t> hex;   // one per hexahedron
-  std::vector<std::uint64_t> tet;   // one per tetrahedron
-};
+using geometry::SourceTags;  // the file tags quoted in messages
 
 // Smallest Jacobian determinant of the trilinear map of a hexahedron (Gmsh/VTK node order, see
 // mesh.hpp) over its 8 corners and its centre, divided by the cube of its longest edge: 1/8 for a

@@ -15,11 +15,6 @@ namespace millsim::fem {
 
 namespace {
 
-// Faces of a hexahedron and of a tetrahedron, counter-clockwise seen from outside.
-constexpr int kHexFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                 {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-constexpr int kTetFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-
 using FaceKey = std::array<Index, 4>;
 
 FaceKey face_key(const Face& f) {
