@@ -169,7 +169,7 @@ class SphSystem {
   void restore(SphState state);  // throws millsim::Error when it does not fit this system
 
  private:
-  void update_wall_kinematics(double dt_s);
+  // Neighbour lists (neighbour_lists.cpp).
   bool needs_rebuild() const;
   void rebuild_neighbours();
   void transpose_wall_lists();
@@ -183,16 +183,28 @@ class SphSystem {
       if (ia < pair_chunk_top_[c])
         add(buffer[pair_buffer_offset_[c] + (ia - pair_chunk_start_[c])]);
   }
-  void keep_fluid_in_front_of_walls(double dt_s);
-  void hold_density_limits();
-  Vec3 wall_normal(Index w) const;  // unit normal of boundary particle w's triangle
+  // Continuity equation, density diffusion and the shifting gradient (continuity.cpp).
   void density_rates();
-  void forces();
   template <class K>
   void density_rates_with(const K& kernel);
+  // Momentum equation: the fluid's pressures, then its accelerations and the reaction on the
+  // boundary particles (momentum.cpp).
+  void forces();
+  void fluid_pressures();
   template <class K>
   void forces_with(const K& kernel);
+  // Wall boundary (wall_boundary.cpp): the boundary particles' motion, their state extrapolated
+  // from the fluid, and the loads their forces make on the surfaces.
+  void update_wall_kinematics(double dt_s);
+  void extrapolate_wall_states();
+  template <class K>
+  void wall_states_with(const K& kernel);
   void book_loads();
+  // No penetration of the walls (no_penetration.cpp).
+  void keep_fluid_in_front_of_walls(double dt_s);
+  // Density limits and the checks after a step (checks.cpp).
+  void hold_density_limits();
+  Vec3 wall_normal(Index w) const;  // unit normal of boundary particle w's triangle
   void check_state(double dt_s) const;
   // Over ranks (distribute.cpp): particles that left their slab go to its owner and the ghosts
   // are chosen anew (before a rebuild); update_ghosts renews the ghosts' state from their
