@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "millsim/core/error.hpp"
+#include "millsim/core/slab_exchange.hpp"
 #include "millsim/dem/system.hpp"
 
 namespace millsim::dem {
@@ -94,7 +95,6 @@ void DemSystem::redistribute(bool rebuild) {
   // 1. Balls whose centre left this rank's slab go to the rank of their slab, with the histories
   // of the pairs they are in that this rank evaluated (the new rank may not have had the partner).
   std::vector<BallRecord> mine;
-  std::vector<Bytes> out(static_cast<std::size_t>(ranks));
   std::vector<std::vector<std::pair<std::uint64_t, std::pair<ContactHistory, std::uint8_t>>>>
       pair_of_ball;
   if (!start_.empty()) {
@@ -109,62 +109,44 @@ void DemSystem::redistribute(bool rebuild) {
         pair_of_ball[static_cast<std::size_t>(j)].push_back(entry);
       }
   }
-  for (std::size_t b = 0; b < n; ++b) {
-    if (!owned_[b]) continue;
-    const int dest = slabs_.owner(balls_.position_m[b].z());
-    if (dest == me) {
-      mine.push_back(record_of(b));
-      continue;
-    }
-    Bytes& o = out[static_cast<std::size_t>(dest)];
-    put_bits(o, record_of(b));
-    const std::uint64_t pairs = pair_of_ball.empty() ? 0 : pair_of_ball[b].size();
-    put_bits(o, pairs);
-    for (std::uint64_t p = 0; p < pairs; ++p) put_bits(o, pair_of_ball[b][p]);
-  }
-  std::vector<Bytes> in;
-  comm_->exchange(out, in);
-  for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
-    BitReader rd(in[static_cast<std::size_t>(r)]);
-    while (!rd.done()) {
-      BallRecord rec = rd.get<BallRecord>();
-      rec.owned = 1;
-      mine.push_back(rec);
-      const auto pairs = rd.get<std::uint64_t>();
-      for (std::uint64_t p = 0; p < pairs; ++p) {
-        const auto entry =
-            rd.get<std::pair<std::uint64_t, std::pair<ContactHistory, std::uint8_t>>>();
-        arrived_history_.insert(entry);
-      }
-    }
-  }
+  migrate_to_slabs(
+      *comm_, slabs_, n, owned_, [&](std::size_t b) { return balls_.position_m[b].z(); },
+      [&](std::size_t b) { mine.push_back(record_of(b)); },
+      [&](Bytes& o, std::size_t b) {
+        put_bits(o, record_of(b));
+        const std::uint64_t pairs = pair_of_ball.empty() ? 0 : pair_of_ball[b].size();
+        put_bits(o, pairs);
+        for (std::uint64_t p = 0; p < pairs; ++p) put_bits(o, pair_of_ball[b][p]);
+      },
+      [&](BitReader& rd) {
+        BallRecord rec = rd.get<BallRecord>();
+        rec.owned = 1;
+        mine.push_back(rec);
+        const auto pairs = rd.get<std::uint64_t>();
+        for (std::uint64_t p = 0; p < pairs; ++p) {
+          const auto entry =
+              rd.get<std::pair<std::uint64_t, std::pair<ContactHistory, std::uint8_t>>>();
+          arrived_history_.insert(entry);
+        }
+      });
 
   // 2. Ghosts: each own ball goes to every other rank whose slab is within contact reach.
-  std::vector<Bytes> ghost_out(static_cast<std::size_t>(ranks));
   std::vector<std::vector<Index>> send_gid(static_cast<std::size_t>(ranks));
-  for (const BallRecord& rec : mine) {
-    for (int r = 0; r < ranks; ++r) {
-      if (r == me || !(slabs_.distance_m(r, rec.x.z()) < halo_m_)) continue;
-      put_ghost(ghost_out[static_cast<std::size_t>(r)], rec);
-      send_gid[static_cast<std::size_t>(r)].push_back(rec.gid);
-    }
-  }
-  std::vector<Bytes> ghost_in;
-  comm_->exchange(ghost_out, ghost_in);
   std::vector<std::vector<Index>> recv_gid(static_cast<std::size_t>(ranks));
   std::vector<BallRecord> all = std::move(mine);
   owned_count_ = all.size();
-  for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
-    BitReader rd(ghost_in[static_cast<std::size_t>(r)]);
-    while (!rd.done()) {
-      BallRecord g = get_ghost(rd);
-      g.owned = 0;
-      recv_gid[static_cast<std::size_t>(r)].push_back(g.gid);
-      all.push_back(g);
-    }
-  }
+  send_ghosts(
+      *comm_, slabs_, halo_m_, owned_count_, [&](std::size_t k) { return all[k].x.z(); },
+      [&](Bytes& o, int r, std::size_t k) {
+        put_ghost(o, all[k]);
+        send_gid[static_cast<std::size_t>(r)].push_back(all[k].gid);
+      },
+      [&](int r, BitReader& rd) {
+        BallRecord g = get_ghost(rd);
+        g.owned = 0;
+        recv_gid[static_cast<std::size_t>(r)].push_back(g.gid);
+        all.push_back(g);
+      });
 
   // 3. Everything held here in increasing global number: pairs are then oriented and summed as
   // on one rank.
@@ -233,33 +215,19 @@ void DemSystem::redistribute(bool rebuild) {
 }
 
 void DemSystem::update_ghosts(bool positions) {
-  const int ranks = comm_->size(), me = comm_->rank();
   // The buffers live from step to step: after the first steps nothing is allocated here.
-  std::vector<Bytes>& out = ghost_out_;
-  std::vector<Bytes>& in = ghost_in_;
-  out.resize(static_cast<std::size_t>(ranks));
-  for (int r = 0; r < ranks; ++r) {
-    Bytes& o = out[static_cast<std::size_t>(r)];
-    o.clear();
-    if (r == me) continue;
-    for (Index b : ghost_send_[static_cast<std::size_t>(r)]) {
-      if (positions) put_bits(o, balls_.position_m[b]);
-      put_bits(o, balls_.velocity_m_s[b]);
-      put_bits(o, balls_.omega_rad_s[b]);
-    }
-  }
-  comm_->exchange(out, in);
-  for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
-    BitReader rd(in[static_cast<std::size_t>(r)]);
-    for (Index b : ghost_recv_[static_cast<std::size_t>(r)]) {
-      if (positions) rd.get(balls_.position_m[b]);
-      rd.get(balls_.velocity_m_s[b]);
-      rd.get(balls_.omega_rad_s[b]);
-    }
-    if (!rd.done())
-      throw Error(fmt::format("DEM rank {}: ghost message from rank {} too long", me, r));
-  }
+  renew_ghosts(
+      *comm_, ghost_send_, ghost_recv_, ghost_out_, ghost_in_, "DEM",
+      [&](Bytes& o, Index b) {
+        if (positions) put_bits(o, balls_.position_m[b]);
+        put_bits(o, balls_.velocity_m_s[b]);
+        put_bits(o, balls_.omega_rad_s[b]);
+      },
+      [&](BitReader& rd, Index b) {
+        if (positions) rd.get(balls_.position_m[b]);
+        rd.get(balls_.velocity_m_s[b]);
+        rd.get(balls_.omega_rad_s[b]);
+      });
 }
 
 Balls DemSystem::gather_balls(int root) const {

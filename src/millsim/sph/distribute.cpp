@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "millsim/core/error.hpp"
+#include "millsim/core/slab_exchange.hpp"
 #include "millsim/sph/system.hpp"
 
 namespace millsim::sph {
@@ -70,49 +71,35 @@ void SphSystem::redistribute() {
   // 1. Owned particles whose coordinate left this rank's slab go to the owner of their slab.
   std::vector<ParticleRecord> mine;
   mine.reserve(owned_count_);
-  std::vector<Bytes> out(static_cast<std::size_t>(ranks));
-  for (std::size_t a = 0; a < n; ++a) {
-    if (!owned_[a]) continue;
-    const int dest = slabs_.owner(f.position_m[a][axis_]);
-    if (dest == me)
-      mine.push_back(record_of(a));
-    else
-      put_bits(out[static_cast<std::size_t>(dest)], record_of(a));
-  }
-  std::vector<Bytes> in;
-  comm_->exchange(out, in);
-  for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
-    BitReader rd(in[static_cast<std::size_t>(r)]);
-    while (!rd.done()) mine.push_back(rd.get<ParticleRecord>());
-  }
+  migrate_to_slabs(
+      *comm_, slabs_, n, owned_, [&](std::size_t a) { return f.position_m[a][axis_]; },
+      [&](std::size_t a) { mine.push_back(record_of(a)); },
+      [&](Bytes& out, std::size_t a) { put_bits(out, record_of(a)); },
+      [&](BitReader& rd) { mine.push_back(rd.get<ParticleRecord>()); });
   // In the order of their ids: the local order then does not depend on which rank sent what.
   std::sort(mine.begin(), mine.end(),
             [](const ParticleRecord& a, const ParticleRecord& b) { return a.id < b.id; });
 
-  // 2. Ghosts: each owned particle goes to every other rank whose slab is within the halo.
-  std::vector<Bytes> ghost_out(static_cast<std::size_t>(ranks));
-  std::vector<std::vector<std::int64_t>> send_id(static_cast<std::size_t>(ranks));
-  for (const ParticleRecord& rec : mine)
-    for (int r = 0; r < ranks; ++r) {
-      if (r == me || !(slabs_.distance_m(r, rec.x[axis_]) < halo_width_m_)) continue;
-      put_bits(ghost_out[static_cast<std::size_t>(r)], rec);
-      send_id[static_cast<std::size_t>(r)].push_back(rec.id);
-    }
-  std::vector<Bytes> ghost_in;
-  comm_->exchange(ghost_out, ghost_in);
-
-  // 3. The local fluid: owned particles, then each rank's ghosts in the order they came.
+  // 2. Ghosts: each owned particle goes to every other rank whose slab is within the halo. The
+  // local fluid: owned particles, then each rank's ghosts in the order they came.
   const std::size_t owned = mine.size();
   std::vector<ParticleRecord> all = std::move(mine);
-  std::vector<std::size_t> recv_first(static_cast<std::size_t>(ranks) + 1, all.size());
-  for (int r = 0; r < ranks; ++r) {
-    recv_first[static_cast<std::size_t>(r)] = all.size();
-    if (r == me) continue;
-    BitReader rd(ghost_in[static_cast<std::size_t>(r)]);
-    while (!rd.done()) all.push_back(rd.get<ParticleRecord>());
-  }
-  recv_first[static_cast<std::size_t>(ranks)] = all.size();
+  // The send lists are local indices (owned particles are in id order); the receive lists the
+  // ghosts' places as they came.
+  std::vector<std::vector<Index>> send_at(static_cast<std::size_t>(ranks));
+  std::vector<std::vector<Index>> recv_at(static_cast<std::size_t>(ranks));
+  send_ghosts(
+      *comm_, slabs_, halo_width_m_, owned, [&](std::size_t k) { return all[k].x[axis_]; },
+      [&](Bytes& out, int r, std::size_t k) {
+        put_bits(out, all[k]);
+        send_at[static_cast<std::size_t>(r)].push_back(static_cast<Index>(k));
+      },
+      [&](int r, BitReader& rd) {
+        recv_at[static_cast<std::size_t>(r)].push_back(static_cast<Index>(all.size()));
+        all.push_back(rd.get<ParticleRecord>());
+      });
+
+  // 3. The local arrays.
   const std::size_t m = all.size();
   Fluid nf;
   nf.position_m.resize(m);
@@ -141,22 +128,8 @@ void SphSystem::redistribute() {
   fluid_ = std::move(nf);
   owned_count_ = owned;
 
-  // The send lists as local indices (owned particles are in id order); the receive lists are the
-  // ghosts' places as they came.
-  ghost_send_.assign(static_cast<std::size_t>(ranks), {});
-  ghost_recv_.assign(static_cast<std::size_t>(ranks), {});
-  for (int r = 0; r < ranks; ++r) {
-    auto& send = ghost_send_[static_cast<std::size_t>(r)];
-    for (const std::int64_t id : send_id[static_cast<std::size_t>(r)]) {
-      const auto at =
-          std::lower_bound(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(owned), id,
-                           [](const ParticleRecord& p, std::int64_t v) { return p.id < v; });
-      send.push_back(static_cast<Index>(at - all.begin()));
-    }
-    for (std::size_t a = recv_first[static_cast<std::size_t>(r)];
-         a < recv_first[static_cast<std::size_t>(r) + 1]; ++a)
-      ghost_recv_[static_cast<std::size_t>(r)].push_back(static_cast<Index>(a));
-  }
+  ghost_send_ = std::move(send_at);
+  ghost_recv_ = std::move(recv_at);
   // Every particle is owned by exactly one rank: the counts add up to the fluid.
   const long long total = comm_->sum(static_cast<long long>(owned_count_));
   if (global_particles_ != 0 && static_cast<std::size_t>(total) != global_particles_)
@@ -166,39 +139,25 @@ void SphSystem::redistribute() {
 }
 
 void SphSystem::update_ghosts(bool motion) {
-  const int ranks = comm_->size(), me = comm_->rank();
-  std::vector<Bytes>& out = ghost_out_;
-  std::vector<Bytes>& in = ghost_in_;
-  out.resize(static_cast<std::size_t>(ranks));
   Fluid& f = fluid_;
-  for (int r = 0; r < ranks; ++r) {
-    Bytes& o = out[static_cast<std::size_t>(r)];
-    o.clear();
-    if (r == me) continue;
-    for (const Index a : ghost_send_[static_cast<std::size_t>(r)]) {
-      if (motion) {
-        put_bits(o, f.position_m[a]);
-        put_bits(o, f.velocity_m_s[a]);
-      } else {
-        put_bits(o, f.density_kg_m3[a]);
-      }
-    }
-  }
-  comm_->exchange(out, in);
-  for (int r = 0; r < ranks; ++r) {
-    if (r == me) continue;
-    BitReader rd(in[static_cast<std::size_t>(r)]);
-    for (const Index a : ghost_recv_[static_cast<std::size_t>(r)]) {
-      if (motion) {
-        rd.get(f.position_m[a]);
-        rd.get(f.velocity_m_s[a]);
-      } else {
-        rd.get(f.density_kg_m3[a]);
-      }
-    }
-    if (!rd.done())
-      throw Error(fmt::format("SPH rank {}: ghost message from rank {} too long", me, r));
-  }
+  renew_ghosts(
+      *comm_, ghost_send_, ghost_recv_, ghost_out_, ghost_in_, "SPH",
+      [&](Bytes& o, Index a) {
+        if (motion) {
+          put_bits(o, f.position_m[a]);
+          put_bits(o, f.velocity_m_s[a]);
+        } else {
+          put_bits(o, f.density_kg_m3[a]);
+        }
+      },
+      [&](BitReader& rd, Index a) {
+        if (motion) {
+          rd.get(f.position_m[a]);
+          rd.get(f.velocity_m_s[a]);
+        } else {
+          rd.get(f.density_kg_m3[a]);
+        }
+      });
 }
 
 Fluid SphSystem::gather_fluid(int root) const {
