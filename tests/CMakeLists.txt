@@ -17,6 +17,11 @@ foreach(dir ${MODULE_DIRS})
   endif()
 endforeach()
 
+# The module rule of DESIGN.md sec. 2 on the #include lines (which module may include which).
+add_test(NAME unit.module_rule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/module_rule.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(unit.module_rule PROPERTIES LABELS unit)
+
 # Verification tests: physics against analytic or published references.
 file(GLOB VERIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
 if(VERIFICATION_SOURCES AND MILLSIM_BUILD_VERIFICATION)
