@@ -51,4 +51,8 @@ PY
 for f in torque_time.png torque_angle.png energy.png; do [[ -s "$tmp/run/$f" ]] || fail "post did not plot $f"; done
 "$bin" post "$tmp/run" --no-plots --set analysis.settling_time_s=0.25 > /dev/null || fail "post with a new settling time"
 "$bin" post "$tmp/run" --set drive.speed_rpm=3 > /dev/null 2>&1; [[ $? -eq 2 ]] || fail "post accepted a non-analysis key"
+# The run's checks of the analysis keys hold in post: no settling time at or after the run's end.
+"$bin" post "$tmp/run" --no-plots --set analysis.settling_time_s=0.35 > /dev/null 2> "$tmp/post_err"
+[[ $? -eq 2 ]] && grep -q "analysis.settling_time_s = 0.35: expected less than run.end_time_s" "$tmp/post_err" \
+  || fail "post accepted a settling time at the end of the run: $(cat "$tmp/post_err")"
 echo "short run: all outputs present and well formed; post reproduces the analysis"

@@ -9,6 +9,7 @@
 #include "millsim/io/csv.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/io/torque_csv.hpp"
+#include "millsim/sim/analysis_settings.hpp"
 #include "millsim/sim/summary_keys.hpp"
 
 namespace millsim::sim {
@@ -29,13 +30,10 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
                      "a run with torque_full.csv (run it with output.torque_full_rate = true)");
   const config::Config cfg = config::load_config(scenario, overrides);
 
-  analysis::TorqueMeterSettings settings;
-  settings.sample_rate_hz = cfg.real("analysis.sample_rate_hz");
-  settings.angle_bins = static_cast<int>(cfg.integer("analysis.angle_bins"));
-  settings.settling_time_s = cfg.real("analysis.settling_time_s");
-  settings.mode = cfg.string("analysis.sampling") == "instantaneous"
-                      ? analysis::SamplingMode::instantaneous
-                      : analysis::SamplingMode::interval_mean;
+  // The run's checks of the analysis keys hold for the new ones too (the settling time between
+  // full speed and the end of the run).
+  const AnalysisSettings keys = analysis_settings(cfg);
+  const analysis::TorqueMeterSettings& settings = keys.torque;
 
   // Replay the full-rate torque; the wrapped angle is unwrapped step by step (a step turns the
   // mill by far less than half a turn).
@@ -64,7 +62,7 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   summary["postprocessed"] = {{"sample_rate_hz", settings.sample_rate_hz},
                               {"angle_bins", settings.angle_bins},
                               {"settling_time_s", settings.settling_time_s},
-                              {"sampling", cfg.string("analysis.sampling")}};
+                              {"sampling", keys.sampling}};
   io::write_json_atomic(run_dir / "summary.json", summary);
   return summary;
 }

@@ -4,6 +4,7 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/sim/analysis_settings.hpp"
 #include "millsim/sim/limits.hpp"
 
 namespace millsim::sim {
@@ -320,24 +321,9 @@ Scenario build_scenario(const config::Config& c) {
   s.ball_liner = pair(c, "contact.ball_liner");
 
   // Analysis and output.
-  s.torque.sample_rate_hz = c.real("analysis.sample_rate_hz");
-  s.torque.angle_bins = static_cast<int>(c.integer("analysis.angle_bins"));
-  s.torque.settling_time_s = c.real("analysis.settling_time_s");
-  s.torque.mode = c.string("analysis.sampling") == "instantaneous"
-                      ? analysis::SamplingMode::instantaneous
-                      : analysis::SamplingMode::interval_mean;
-  s.charge_shape_interval_s = c.real("analysis.charge_shape_interval_s");
-  const double drive_full = dr.start_time_s + dr.ramp_time_s;
-  // Far below any time step: the sum's round-off (0.4 + 0.2 > 0.6) is not a shortfall.
-  constexpr double kTimeTolerance_s = 1e-9;
-  if (s.torque.settling_time_s < drive_full - kTimeTolerance_s)
-    throw InputError("analysis.settling_time_s", num(s.torque.settling_time_s),
-                     fmt::format("at least drive.start_time_s + drive.ramp_time_s = {} s (the "
-                                 "mill must be at full speed before averaging starts)",
-                                 num(drive_full)));
-  if (s.torque.settling_time_s >= s.end_time_s)
-    throw InputError("analysis.settling_time_s", num(s.torque.settling_time_s),
-                     fmt::format("less than run.end_time_s = {} s", num(s.end_time_s)));
+  const AnalysisSettings analysis_keys = analysis_settings(c);
+  s.torque = analysis_keys.torque;
+  s.charge_shape_interval_s = analysis_keys.charge_shape_interval_s;
 
   const std::string dir = c.string("output.directory");
   s.output.directory =

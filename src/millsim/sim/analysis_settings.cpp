@@ -1,0 +1,42 @@
+#include "millsim/sim/analysis_settings.hpp"
+
+#include <fmt/format.h>
+
+#include "millsim/core/error.hpp"
+
+namespace millsim::sim {
+
+namespace {
+
+std::string num(double v) {
+  return fmt::format("{:g}", v);
+}
+
+}  // namespace
+
+AnalysisSettings analysis_settings(const config::Config& c) {
+  AnalysisSettings a;
+  a.torque.sample_rate_hz = c.real("analysis.sample_rate_hz");
+  a.torque.angle_bins = static_cast<int>(c.integer("analysis.angle_bins"));
+  a.torque.settling_time_s = c.real("analysis.settling_time_s");
+  a.sampling = c.string("analysis.sampling");
+  a.torque.mode = a.sampling == "instantaneous" ? analysis::SamplingMode::instantaneous
+                                                : analysis::SamplingMode::interval_mean;
+  a.charge_shape_interval_s = c.real("analysis.charge_shape_interval_s");
+
+  const double drive_full = c.real("drive.start_time_s") + c.real("drive.ramp_time_s");
+  const double end_time_s = c.real("run.end_time_s");
+  // Far below any time step: the sum's round-off (0.4 + 0.2 > 0.6) is not a shortfall.
+  constexpr double kTimeTolerance_s = 1e-9;
+  if (a.torque.settling_time_s < drive_full - kTimeTolerance_s)
+    throw InputError("analysis.settling_time_s", num(a.torque.settling_time_s),
+                     fmt::format("at least drive.start_time_s + drive.ramp_time_s = {} s (the "
+                                 "mill must be at full speed before averaging starts)",
+                                 num(drive_full)));
+  if (a.torque.settling_time_s >= end_time_s)
+    throw InputError("analysis.settling_time_s", num(a.torque.settling_time_s),
+                     fmt::format("less than run.end_time_s = {} s", num(end_time_s)));
+  return a;
+}
+
+}  // namespace millsim::sim
