@@ -42,7 +42,9 @@ target_link_libraries(millsim_lib PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog n
                                          OpenMP::OpenMP_CXX MPI::MPI_CXX PkgConfig::TOMLPP ZLIB::ZLIB)
 
 if(MILLSIM_BUILD_APP)
-  add_executable(millsim app/main.cpp)
+  # The command line: main.cpp and one file per subcommand (app/commands.hpp).
+  file(GLOB MILLSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+  add_executable(millsim ${MILLSIM_APP_SOURCES})
   target_compile_options(millsim PRIVATE ${MILLSIM_WARNINGS})
   target_link_libraries(millsim PRIVATE millsim_lib CLI11::CLI11)
   target_compile_definitions(millsim PRIVATE MILLSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
