@@ -12,10 +12,20 @@ foreach(dir ${MODULE_DIRS})
       target_compile_options(unit_${module} PRIVATE ${MILLSIM_WARNINGS})
       target_link_libraries(unit_${module} PRIVATE millsim_lib GTest::gtest_main)
       target_compile_definitions(unit_${module} PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      # The command line's parts are not in the library: unit_app compiles the ones it tests.
+      if(module STREQUAL "app")
+        target_sources(unit_app PRIVATE ${PROJECT_SOURCE_DIR}/app/progress.cpp)
+        target_include_directories(unit_app PRIVATE ${PROJECT_SOURCE_DIR})
+      endif()
       gtest_discover_tests(unit_${module} PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
     endif()
   endif()
 endforeach()
+
+# The module rule of DESIGN.md sec. 2 on the #include lines (which module may include which).
+add_test(NAME unit.module_rule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/module_rule.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(unit.module_rule PROPERTIES LABELS unit)
 
 # Verification tests: physics against analytic or published references.
 file(GLOB VERIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
