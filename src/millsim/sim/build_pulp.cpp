@@ -102,16 +102,12 @@ void Simulation::settle_charge_for_pulp(const RunOptions& options) {
     Scheduler scheduler(systems);
     scheduler.couple(couplings);
     scheduler.initialise(0.0);
-    auto last = WallClock::now();
     for (long long k = 1; k <= steps; ++k) {
       if (options.stop_requested && options.stop_requested->load()) break;
       scheduler.step(k, {});
-      if (options.progress && options.report &&
-          (seconds_since(last) >= s.output.progress_interval_s || k == steps)) {
-        last = WallClock::now();
-        options.report({Progress::Stage::settling, static_cast<double>(k) * dem.dt_s(),
-                        s.pulp.charge_settle_time_s, 0.0, 0.0, 0.0});
-      }
+      if (options.progress && options.report)
+        options.report({Progress::Stage::settling, k, 0, steps, static_cast<double>(k) * dem.dt_s(),
+                        s.pulp.charge_settle_time_s});
     }
     // The settled charge is the run's initial state: its step count starts at 0.
     dem::DemState st = dem.state();

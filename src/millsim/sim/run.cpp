@@ -154,7 +154,6 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   const long long first_step = clock.step;
   const bool spread = comm.size() > 1;
   const bool report = options.progress && options.report;
-  auto last_progress = wall_start;
   bool interrupted = false;
   double t = static_cast<double>(clock.step) * dt;
   while (clock.step < total_steps) {
@@ -183,17 +182,12 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       if (wall_due) checkpoint_due = true;
     }
     if (checkpoint_due && clock.step < total_steps) write_checkpoint_now(t);
-    if (report && (seconds_since(last_progress) >= s.output.progress_interval_s ||
-                   clock.step == total_steps)) {
-      last_progress = WallClock::now();
-      const double rate = static_cast<double>(clock.step - first_step) /
-                          std::max(seconds_since(wall_start), 1e-9);
-      options.report({Progress::Stage::running, t, s.end_time_s,
-                      static_cast<double>(clock.step) / static_cast<double>(total_steps), rate,
-                      static_cast<double>(total_steps - clock.step) / rate});
-    }
+    if (report)
+      options.report({Progress::Stage::running, clock.step, first_step, total_steps, t,
+                      s.end_time_s});
   }
-  if (report) options.report({Progress::Stage::done, t, s.end_time_s, 1.0, 0.0, 0.0});
+  if (report)
+    options.report({Progress::Stage::done, clock.step, first_step, total_steps, t, s.end_time_s});
   // The checkpoint comes before the closing rows and frame, so that a resumed run drops them and
   // its files continue exactly as an uninterrupted run's would.
   if (s.checkpoint.at_end) write_checkpoint_now(t);

@@ -72,20 +72,19 @@ struct SlabLoad {
   double structure_halo_m = 0.0;
 };
 
-// Where a run stands, for its progress display (the command line prints it).
+// Where a run stands, after each step, for its progress display (the command line throttles
+// and prints it).
 struct Progress {
   enum class Stage { settling, running, done };
   Stage stage = Stage::running;
-  double t_s = 0.0, end_time_s = 0.0;  // simulated time reached, and its end
-  double fraction = 0.0;               // of the run's steps done
-  double steps_per_s = 0.0;            // run steps per wall-clock second (running)
-  double eta_s = 0.0;                  // wall-clock time left (running)
+  long long step = 0, first_step = 0, total_steps = 0;  // this stage's steps
+  double t_s = 0.0, end_time_s = 0.0;  // simulated time reached, and this stage's end
 };
 
 struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = true;
-  // Called every output.progress_interval_s of wall-clock time and at the end, if progress.
+  // Called after every step and at the end, if progress.
   std::function<void(const Progress&)> report;
   const std::atomic<bool>* stop_requested = nullptr;  // set by a signal handler: stop cleanly
 };
