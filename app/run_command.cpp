@@ -34,7 +34,7 @@ sim::Checkpoint read_checkpoint(const RunArgs& args) {
   const Comm& comm = parallel::world();
   sim::Checkpoint checkpoint = sim::read_latest_checkpoint(args.resume_dir, comm.rank());
   const auto agree = [&] {
-    const auto step = static_cast<double>(checkpoint.run.step);
+    const auto step = static_cast<double>(checkpoint.clock.step);
     return comm.min(step) == comm.max(step);
   };
   if (!agree()) {
@@ -58,7 +58,7 @@ void resume(sim::Simulation& simulation, sim::Checkpoint checkpoint, const RunAr
                      fmt::format("at least the checkpoint's time, {} s", checkpoint.time_s));
   if (!args.quiet)
     fmt::print(stderr, "resuming {} from its checkpoint at t = {:.6g} s (step {})\n",
-               args.resume_dir, checkpoint.time_s, checkpoint.run.step);
+               args.resume_dir, checkpoint.time_s, checkpoint.clock.step);
   simulation.resume_from(std::move(checkpoint));
 }
 
