@@ -22,8 +22,9 @@
 #include "millsim/sim/power_reference.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
-#include "millsim/sim/verification.hpp"
 #include "millsim/study/runner.hpp"
+#include "millsim/verification/registry.hpp"
+#include "millsim/verification/schema.hpp"
 
 namespace {
 
@@ -312,7 +313,7 @@ int millsim_main(int argc, char** argv) {
           "one rank for this command: only `millsim run` and `millsim info` run over ranks "
           "(docs/parallel.md)");
     if (*keys) {
-      std::cout << (verification_keys ? millsim::config::verification_schema()
+      std::cout << (verification_keys ? millsim::verification::schema()
                                       : millsim::config::scenario_schema())
                        .markdown();
       return millsim::kExitOk;
@@ -337,10 +338,10 @@ int millsim_main(int argc, char** argv) {
     }
     if (*verify) {
       const auto cfg =
-          millsim::config::load_config(case_file, sets, millsim::config::verification_schema());
+          millsim::config::load_config(case_file, sets, millsim::verification::schema());
       if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
       if (threads > 0) millsim::set_thread_count(threads);
-      const millsim::sim::verify::Report rep = millsim::sim::verify::run(cfg);
+      const millsim::verification::Report rep = millsim::verification::run(cfg);
       fmt::print("{}\nreference: {}\n", rep.title, rep.reference);
       for (const auto& line : rep.lines) fmt::print("  {}\n", line);
       for (const auto& c : rep.checks)

@@ -11,11 +11,11 @@
 
 #include "../support/sph_ranks.hpp"
 #include "millsim/parallel/mpi.hpp"
-#include "millsim/sim/verification.hpp"
+#include "millsim/verification/cases.hpp"
 
 namespace {
 
-namespace verify = millsim::sim::verify;
+namespace verify = millsim::verification;
 
 TEST(DistributedSph, FluidIsThatOfOneRank) {
   const millsim::Comm& comm = millsim::parallel::world();

@@ -116,7 +116,7 @@ inline bool expect_true(const CheckInfo& info, bool condition, const std::string
   return condition;
 }
 
-// A check of a `millsim verify` report (src/millsim/sim/verification.hpp): its value is already
+// A check of a `millsim verify` report (src/millsim/verification/report.hpp): its value is already
 // the deviation (|x| <= limit: error = value) or the bounded quantity (reference null); its source
 // the report's reference. gate_used: the fraction of the gate the value uses (NaN when unknown).
 inline bool record_report_check(const std::string& what, double value, double limit,

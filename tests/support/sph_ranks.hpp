@@ -18,7 +18,7 @@
 namespace millsim::test {
 
 // Column a × 2a at the back of a closed tank 5a × 2.2a (the set-up of the verification case,
-// sim/verification.cpp), a = cells_per_a spacings.
+// verification/sph_dam_break.cpp), a = cells_per_a spacings.
 struct SphDamBreak {
   static constexpr double kA_m = 0.05715;
   static constexpr double kLength_m = 5.0 * kA_m;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "millsim/config/config.hpp"
-#include "millsim/config/schema.hpp"
-#include "millsim/sim/verification.hpp"
+#include "millsim/verification/registry.hpp"
+#include "millsim/verification/schema.hpp"
 #include "record_check.hpp"
 #include "sph_cases.hpp"
 
@@ -20,19 +20,19 @@ namespace millsim::test {
 // cases/verification/<file> with verification.refine = MILLSIM_SPH_REFINE (default 1), printed
 // line by line, every check expected to pass and recorded (record_check.hpp) with the report's
 // reference as its source; the report, for further checks.
-inline sim::verify::Report expect_verification_passes(const std::string& file,
-                                                      std::vector<std::string> sets = {}) {
+inline verification::Report expect_verification_passes(const std::string& file,
+                                                       std::vector<std::string> sets = {}) {
   sets.push_back("verification.refine=" + std::to_string(sph_refinement()));
   const config::Config cfg =
       config::load_config(std::string(MILLSIM_SOURCE_DIR) + "/cases/verification/" + file, sets,
-                          config::verification_schema());
-  const sim::verify::Report rep = sim::verify::run(cfg);
+                          verification::schema());
+  const verification::Report rep = verification::run(cfg);
   std::printf("%s\n  reference: %s\n", rep.title.c_str(), rep.reference.c_str());
   for (const auto& line : rep.lines) std::printf("  %s\n", line.c_str());
   for (const auto& c : rep.checks) {
     std::printf("  [%s] %s = %.4g (%s)\n", c.passed() ? "pass" : "FAIL", c.what.c_str(), c.value,
                 c.gate_text().c_str());
-    using Kind = sim::verify::Check::Kind;
+    using Kind = verification::Check::Kind;
     const double used = c.kind == Kind::at_least
                             ? (c.value > 0.0 && c.limit > 0.0 ? c.limit / c.value : NAN)
                             : (c.limit != 0.0 ? std::abs(c.value) / std::abs(c.limit) : NAN);

@@ -1,7 +1,9 @@
 // Conservation in the SPH pulp (cases/verification/sph-conservation-*.toml; set-ups and gates in
-// src/millsim/sim/verification.cpp), and results that do not depend on the number of threads.
+// src/millsim/verification/sph_conservation.cpp), and results that do not depend on the number
+// of threads.
 #include "../support/verification_case.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/verification/cases.hpp"
 
 namespace millsim {
 namespace {
@@ -19,9 +21,9 @@ TEST(SphConservation, ClosedTankAndPeriodicBox3D) {
 TEST(SphConservation, ClosedTankBitIdenticalOnOneAndTwoThreads) {
   const int threads = thread_count();
   set_thread_count(1);
-  const sph::SphState one = sim::verify::closed_tank_state(2, 16, 800);
+  const sph::SphState one = verification::closed_tank_state(2, 16, 800);
   set_thread_count(2);
-  const sph::SphState two = sim::verify::closed_tank_state(2, 16, 800);
+  const sph::SphState two = verification::closed_tank_state(2, 16, 800);
   set_thread_count(threads);
   const std::string source = "determinism: fixed summation order";
   const std::string gate = "bit-identical";

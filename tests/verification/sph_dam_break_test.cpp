@@ -1,5 +1,5 @@
 // Dam break, Martin & Moyce (1952) n² = 2, in 2-D and 3-D (cases/verification/sph-dam-break-*.toml;
-// set-up, reference and gates in src/millsim/sim/verification.cpp).
+// set-up, reference and gates in src/millsim/verification/sph_dam_break.cpp).
 #include "../support/verification_case.hpp"
 
 namespace millsim {

@@ -1,5 +1,5 @@
 // Pulp and balls (cases/verification/sph-dem-*.toml; set-ups, references and gates in
-// src/millsim/sim/verification_sph_dem.cpp): buoyancy of a ball held fixed, the depth of a
+// src/millsim/verification/sph_dem_*.cpp): buoyancy of a ball held fixed, the depth of a
 // floating ball, the momentum of a ball and the fluid together, and the Stokes-regime trend of a
 // settling sphere (the CI version of the ten Cate et al. 2002 validation,
 // scripts/validate_settling_sphere.sh).

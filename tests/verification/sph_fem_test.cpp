@@ -1,5 +1,5 @@
 // The pulp on the structure (cases/verification/sph-fem-plate.toml; set-up, reference and gates
-// in src/millsim/sim/verification_sph_fem.cpp): an elastic plate under a water column.
+// in src/millsim/verification/sph_fem_plate.cpp): an elastic plate under a water column.
 #include "../support/verification_case.hpp"
 
 namespace millsim {

@@ -1,5 +1,5 @@
 // Hydrostatic tank (cases/verification/sph-hydrostatic.toml; set-up, reference and gates in
-// src/millsim/sim/verification.cpp), with both kernels.
+// src/millsim/verification/sph_hydrostatic.cpp), with both kernels.
 #include "../support/verification_case.hpp"
 
 namespace millsim {

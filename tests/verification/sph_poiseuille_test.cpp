@@ -1,5 +1,5 @@
 // Plane Poiseuille flow from rest (cases/verification/sph-poiseuille.toml; set-up, reference and
-// gates in src/millsim/sim/verification.cpp).
+// gates in src/millsim/verification/sph_poiseuille.cpp).
 #include "../support/verification_case.hpp"
 
 namespace millsim {

@@ -44,7 +44,5 @@ class Schema {
 
 // The schema of millsim scenario files.
 const Schema& scenario_schema();
-// The schema of the verification scenarios in cases/verification/ (`millsim verify`).
-const Schema& verification_schema();
 
 }  // namespace millsim::config

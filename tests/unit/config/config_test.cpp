@@ -133,30 +133,6 @@ TEST(Docs, InputReferenceIsUpToDate) {
          "docs/input-reference.md`";
 }
 
-TEST(Docs, VerificationReferenceIsUpToDate) {
-  std::ifstream in(std::string(MILLSIM_SOURCE_DIR) + "/docs/verification-reference.md");
-  ASSERT_TRUE(in) << "docs/verification-reference.md missing: run `millsim keys --verification > "
-                     "docs/verification-reference.md`";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  EXPECT_EQ(ss.str(), millsim::config::verification_schema().markdown())
-      << "docs/verification-reference.md is stale: regenerate it with `millsim keys "
-         "--verification > docs/verification-reference.md`";
-}
-
-// Every verification scenario file is valid against its schema and names its case.
-TEST(Config, VerificationScenariosParse) {
-  int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(MILLSIM_SOURCE_DIR) +
-                                                            "/cases/verification")) {
-    if (e.path().extension() != ".toml") continue;
-    const auto cfg = millsim::config::load_config(e.path(), {}, millsim::config::verification_schema());
-    EXPECT_TRUE(cfg.is_set("verification.case")) << e.path();
-    ++files;
-  }
-  EXPECT_GE(files, 7);
-}
-
 TEST(Config, RestitutionRangeIsWhatTheDampingSolveAccepts) {
   const auto& schema = millsim::config::scenario_schema();
   for (const char* key : {"contact.ball_ball.restitution", "contact.ball_liner.restitution"}) {

@@ -4,17 +4,18 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <vector>
 
 #include "millsim/core/constants.hpp"
 #include "millsim/coupling/sph_fem.hpp"
 #include "millsim/fem/box_mesh.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/geometry/box.hpp"
-#include "millsim/sim/verification.hpp"
 #include "millsim/sph/lattice.hpp"
+#include "millsim/verification/case_config.hpp"
+#include "millsim/verification/cases.hpp"
 
-namespace millsim::sim::verify {
+namespace millsim::verification {
 
 namespace {
 
@@ -25,7 +26,7 @@ constexpr double kSpan_m = 1.0, kThickness_m = 0.05;
 constexpr double kYoungs_Pa = 67.5e9, kPoisson = 0.3, kPlateDensity = 2700.0;
 constexpr double kWaterDensity = 1000.0, kDepth_m = 2.0;
 constexpr double kReference_m = 7.05e-5;  // the paper's mid-span deflection (plate theory)
-constexpr double kSliceSpacings = 8.0;  // the slice's width along z, in particle spacings
+constexpr double kSliceSpacings = 8.0;    // the slice's width along z, in particle spacings
 constexpr double kWindowStart_s = 0.25, kEnd_s = 0.5;  // averaging window, as the paper
 
 struct PlateTheory {
@@ -44,7 +45,8 @@ PlateTheory plate_theory(double g) {
   const double G = kYoungs_Pa / (2.0 * (1.0 + kPoisson));
   p.shear_m = p.q_Pa * kSpan_m * kSpan_m / (8.0 * (5.0 / 6.0) * G * kThickness_m);
   // First mode of a clamped-clamped beam, (βL)² = 22.373, in air.
-  p.omega1_rad_s = 22.373 / (kSpan_m * kSpan_m) * std::sqrt(p.D_Nm / (kPlateDensity * kThickness_m));
+  p.omega1_rad_s =
+      22.373 / (kSpan_m * kSpan_m) * std::sqrt(p.D_Nm / (kPlateDensity * kThickness_m));
   return p;
 }
 
@@ -132,7 +134,8 @@ PlateRun run_coupled(int refine, double g) {
   const double depth = std::ceil(st.support_m() / dp) * dp;
   const double lid = kDepth_m + 4.0 * dp;  // above the free surface, closes the fluid region
   st.domain_lower_m = Vec3(-depth - 4.0 * dp, -kThickness_m - depth - 4.0 * dp, -depth - 4.0 * dp);
-  st.domain_upper_m = Vec3(kSpan_m + depth + 4.0 * dp, lid + depth + 4.0 * dp, width + depth + 4.0 * dp);
+  st.domain_upper_m =
+      Vec3(kSpan_m + depth + 4.0 * dp, lid + depth + 4.0 * dp, width + depth + 4.0 * dp);
 
   // Structure: elements of dp/4 through the thickness (4 at refine 1, t = dp) and dp/2 along the
   // span (the cantilever's 2 % needed 5 through the depth at L/h = 20, docs/theory.md sec. 11).
@@ -160,7 +163,7 @@ PlateRun run_coupled(int refine, double g) {
   const geometry::Surface top =
       geometry::surface_at_rest(geometry::rectangle(Vec3(xl, lid, zl), ex, ez, "lid"));
   const std::vector<const geometry::Surface*> surfaces{&coupling.wall(), &left, &right,
-                                                       &front, &back, &top};
+                                                       &front,           &back, &top};
 
   sph::LatticeSpec ls;
   ls.dp_m = dp;
@@ -170,8 +173,8 @@ PlateRun run_coupled(int refine, double g) {
   ls.lower_m = Vec3(-depth - dp, -kThickness_m - depth - dp, -depth - dp);
   ls.upper_m = Vec3(kSpan_m + depth + dp, lid + depth + dp, width + depth + dp);
   sph::Lattice lattice = sph::build_lattice(surfaces, ls);
-  const std::vector<Vec3> points = sph::fill_to_volume(
-      lattice.fluid_points_m, lattice.cell_volume, kSpan_m * kDepth_m * width, st.gravity_m_s2);
+  const std::vector<Vec3> points = sph::fill_to_volume(lattice.fluid_points_m, lattice.cell_volume,
+                                                       kSpan_m * kDepth_m * width, st.gravity_m_s2);
   sph::SphSystem sph(sph::fluid_at_rest(points, lattice.cell_volume, st.eos, st.gravity_m_s2, dp),
                      std::move(lattice.walls), surfaces, st);
   sph.initialise();
@@ -229,8 +232,8 @@ Report elastic_plate(int refine) {
   const PlateRun r = run_coupled(refine, g);
   const int n_thickness = std::max(4, static_cast<int>(std::lround(4.0 * kThickness_m / r.dp_m)));
   const int n_span = 2 * static_cast<int>(std::lround(kSpan_m / r.dp_m));
-  const double alone = static_plate_deflection_m(plate_mesh(n_span, n_thickness, kSliceSpacings * r.dp_m),
-                                                 theory.omega1_rad_s, g);
+  const double alone = static_plate_deflection_m(
+      plate_mesh(n_span, n_thickness, kSliceSpacings * r.dp_m), theory.omega1_rad_s, g);
   Report rep;
   rep.title = fmt::format(
       "Elastic plate under a water column, 3-D slice in plane strain, dp = {} m, plate {} x {} "
@@ -239,9 +242,9 @@ Report elastic_plate(int refine) {
   rep.reference = fmt::format(
       "mid-span deflection {:.3g} m (O'Connor & Rogers 2021, plate theory q L^4 / 384 D)",
       kReference_m);
-  rep.lines.push_back(fmt::format(
-      "{} fluid particles; SPH step {:.3g} s with {} structure steps of {:.3g} s", r.particles,
-      r.dt_sph_s, r.fe_steps_per_sph_step, r.dt_fe_s));
+  rep.lines.push_back(
+      fmt::format("{} fluid particles; SPH step {:.3g} s with {} structure steps of {:.3g} s",
+                  r.particles, r.dt_sph_s, r.fe_steps_per_sph_step, r.dt_fe_s));
   rep.lines.push_back(fmt::format(
       "plate theory here (g = {} m/s^2): thin {:.4g} m, with shear deformation {:.4g} m (+{:.1f} "
       "%)",
@@ -260,15 +263,20 @@ Report elastic_plate(int refine) {
   rep.series["deflection_m"] = r.deflection_m;
   // The issue's gate: plate theory within 5 %. The FE alone sits above thin-plate theory by the
   // shear deformation of a plate of L/t = 20 (3.4 %), which the reference leaves out.
-  rep.checks.push_back(abs_at_most("mean mid-span deflection / 7.05e-5 m - 1",
-                                   r.mean_m / kReference_m - 1.0, 0.05));
+  rep.checks.push_back(
+      abs_at_most("mean mid-span deflection / 7.05e-5 m - 1", r.mean_m / kReference_m - 1.0, 0.05));
   // The structure alone against plate theory with shear: the cantilever's 2 % (issue 4).
   rep.checks.push_back(abs_at_most("plate alone / theory with shear - 1",
                                    alone / (theory.thin_m + theory.shear_m) - 1.0, 0.02));
   // The fluid's load on the plate: the column's weight, to the hydrostatic tank's 1 % (sec. 13).
   rep.checks.push_back(abs_at_most("plate load / (rho g H L w) - 1", r.load_ratio - 1.0, 0.01));
-  rep.checks.push_back(at_most("fluid particles below the plate's top", static_cast<double>(r.below_plate), 0.0));
+  rep.checks.push_back(
+      at_most("fluid particles below the plate's top", static_cast<double>(r.below_plate), 0.0));
   return rep;
 }
 
-}  // namespace millsim::sim::verify
+Report run_sph_fem_plate(const config::Config& cfg) {
+  return elastic_plate(refine_from(cfg));
+}
+
+}  // namespace millsim::verification

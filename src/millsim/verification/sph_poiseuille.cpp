@@ -1,0 +1,201 @@
+// Plane Poiseuille flow started from rest (cases/verification/sph-poiseuille.toml) against its
+// series solution.
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "millsim/core/constants.hpp"
+#include "millsim/sph/lattice.hpp"
+#include "millsim/verification/case_config.hpp"
+#include "millsim/verification/cases.hpp"
+#include "millsim/verification/surfaces.hpp"
+
+namespace millsim::verification {
+
+namespace {
+
+// Plane Poiseuille flow started from rest (Morris, Fox & Zhu 1997, §4.1): a channel of width L
+// between no-slip walls at y = 0 and y = L, periodic along x, driven by a body force F along x.
+// Series solution: u(y, t) = F/(2ν) y (L − y) − Σₙ 4 F L² / (ν π³ (2n+1)³) sin((2n+1) π y / L)
+// exp(−(2n+1)² π² ν t / L²), steady u_max = F L² / (8 ν) (benchmarks.md).
+
+constexpr double kL = 1e-3;                               // channel width, m
+constexpr double kRho = 1000.0;                           // kg/m³
+constexpr double kNu = 1e-6;                              // m²/s
+constexpr double kForce = 1e-4;                           // body force per unit mass along x, m/s²
+constexpr double kUmax = kForce * kL * kL / (8.0 * kNu);  // 1.25e-5 m/s
+
+double series_u(double y, double t) {
+  double u = kForce / (2.0 * kNu) * y * (kL - y);
+  for (int n = 0; n < 200; ++n) {
+    const double k = 2.0 * n + 1.0;
+    u -= 4.0 * kForce * kL * kL / (kNu * kPi * kPi * kPi * k * k * k) * std::sin(k * kPi * y / kL) *
+         std::exp(-k * k * kPi * kPi * kNu * t / (kL * kL));
+  }
+  return u;
+}
+
+struct Profile {
+  double t_s;
+  double max_error;                 // max over rows of |u_row − u(y_row, t)| / u_max
+  double centre_sph, centre_exact;  // u/u_max of the row nearest the centre line
+  double drag, drag_exact;          // x-force of the fluid on both walls over the steady one, M F
+};
+
+// Wall shear from the series, τ(t) = μ ∂u/∂y at y = 0, over its steady value ρ F L / 2:
+// 1 − (8/π²) Σₙ exp(−(2n+1)² π² ν t / L²) / (2n+1)².
+double series_drag(double t) {
+  double d = 1.0;
+  for (int n = 0; n < 2000; ++n) {
+    const double k = 2.0 * n + 1.0;
+    d -= 8.0 / (kPi * kPi * k * k) * std::exp(-k * k * kPi * kPi * kNu * t / (kL * kL));
+  }
+  return d;
+}
+
+// The flow keeps the particles in their rows (every row slides along x at its own speed), so the
+// profile is the mean of u_x over each row, compared with the series at the row's mean height.
+Profile measure(const sph::SphSystem& sys, double t, double dp) {
+  std::map<long, std::pair<double, double>> sum_u, sum_y;  // row → (Σ u, n), (Σ y, n)
+  const auto& f = sys.fluid();
+  for (std::size_t a = 0; a < f.size(); ++a) {
+    const long row = std::lround(std::floor(f.position_m[a][1] / dp));
+    sum_u[row].first += f.velocity_m_s[a][0];
+    sum_u[row].second += 1.0;
+    sum_y[row].first += f.position_m[a][1];
+    sum_y[row].second += 1.0;
+  }
+  Profile p{t, 0.0, 0.0, 0.0, 0.0, series_drag(t)};
+  for (const auto& load : sys.surface_loads()) p.drag += load.force_N[0];
+  p.drag /= sys.total_mass_kg() * kForce;
+  double best = 1e300;
+  for (const auto& [row, su] : sum_u) {
+    const double u = su.first / su.second;
+    const double y = sum_y[row].first / sum_y[row].second;
+    const double exact = series_u(y, t);
+    p.max_error = std::max(p.max_error, std::abs(u - exact) / kUmax);
+    if (std::abs(y - 0.5 * kL) < best) {
+      best = std::abs(y - 0.5 * kL);
+      p.centre_sph = u / kUmax;
+      p.centre_exact = exact / kUmax;
+    }
+  }
+  return p;
+}
+
+std::vector<Profile> run_poiseuille(int rows_across, const std::vector<double>& times_s,
+                                    std::string& info) {
+  const double dp = kL / rows_across;
+  sph::SphSettings st;
+  st.dimension = 2;
+  st.dp_m = dp;
+  st.eos.rho0_kg_m3 = kRho;
+  // Morris et al. (1997) keep the density variation below δ with c₀² ≥ max(U²/δ, ν U/(L δ),
+  // F L/δ); the largest, F L/δ, asks c₀ ≥ 3.2e-3 m/s for δ = 1 %. c₀ = 2 ν/h makes the acoustic
+  // step C_a h/c₀ equal to the viscous one C_v h²/ν, the step the flow needs anyway, and is still
+  // 8 to 16 times that bound (Mach ~ 5e-4).
+  st.eos.c0_m_s = (st.courant / st.viscous_coefficient) * kNu / st.h_m();
+  // A background pressure keeps the channel in compression: no pressure field drives the flow,
+  // and without one the density drift (about −1e-6 Pa in 1 s here) turns the pressure negative.
+  // It is kept at the scale of the flow's own stresses, p_b = ρ F L = 1e-4 Pa (twice the wall
+  // shear stress). In the momentum equation a uniform p_b acts through the registry of the
+  // particle rows sliding over the wall particles, a force ∝ p_b: the steady profile error is
+  // 0.72 % of u_max at p_b = 0, 0.81 % at 1e-4 Pa, 1.6 % at 1e-3 Pa, 9.3 % at 1e-2 Pa, and at
+  // ρ₀ c₀² (0.7 Pa, the level of the linear equation of state p = c² ρ) the flow runs away.
+  st.eos.background_Pa = kRho * kForce * kL;
+  st.viscosity_Pa_s = kRho * kNu;
+  st.alpha = 0.0;  // laminar viscosity only, as Morris et al.
+  // Molteni diffusion: the Fourtakas correction assumes the body force is balanced by a pressure
+  // gradient, which along a periodic channel it is not.
+  st.diffusion = sph::DensityDiffusion::molteni;
+  st.gravity_m_s2 = Vec3(kForce, 0.0, 0.0);
+  st.periodic = {true, false, false};
+  const double period = 16.0 * dp;  // ≥ 3 neighbour cells of 2h (1 + skin)
+  const double wall = std::ceil(st.support_m() / dp) * dp;
+  st.domain_lower_m = Vec3(0.0, -wall - 2.0 * dp, -dp);
+  st.domain_upper_m = Vec3(period, kL + wall + 2.0 * dp, dp);
+
+  // Walls: the planes y = 0 (normal +y) and y = L (normal −y), a little longer than the period.
+  const double z0 = -0.5 * dp, zl = dp;
+  geometry::Surface bottom = plate_surface(Vec3(-2.0 * dp, 0.0, z0), Vec3(0.0, 0.0, zl),
+                                           Vec3(period + 4.0 * dp, 0.0, 0.0), "bottom");
+  geometry::Surface top = plate_surface(Vec3(-2.0 * dp, kL, z0), Vec3(period + 4.0 * dp, 0.0, 0.0),
+                                        Vec3(0.0, 0.0, zl), "top");
+  sph::LatticeSpec ls;
+  ls.dp_m = dp;
+  ls.dimension = 2;
+  ls.wall_depth_m = st.support_m();
+  ls.seed_m = Vec3(0.5 * period, 0.5 * kL, 0.0);
+  ls.periodic = st.periodic;
+  ls.lower_m = Vec3(0.0, -wall - dp, -0.5 * dp);
+  ls.upper_m = Vec3(period, kL + wall + dp, 0.5 * dp);
+  const sph::Lattice lattice = sph::build_lattice({&bottom, &top}, ls);
+  sph::SphSystem sys(sph::fluid_uniform(lattice.fluid_points_m, lattice.cell_volume, kRho),
+                     lattice.walls, {&bottom, &top}, st);
+  sys.initialise();
+
+  // A step that divides the first sampling time, so that every time is hit exactly.
+  const double dt_stable = sys.stable_dt_s(kUmax);
+  const double t0 = times_s.front();
+  const double dt = t0 / std::ceil(t0 / dt_stable);
+  std::vector<Profile> out;
+  double t = 0.0;
+  long step = 0;
+  for (double target : times_s) {
+    const long until = std::lround(target / dt);
+    for (; step < until; ++step) sys.step(dt);
+    t = static_cast<double>(step) * dt;
+    out.push_back(measure(sys, t, dp));
+  }
+  info = fmt::format("{} rows across: {} particles, c0 {:.3g} m/s, dt {:.3g} s, {} steps",
+                     rows_across, sys.fluid().size(), st.eos.c0_m_s, dt, step);
+  return out;
+}
+
+}  // namespace
+
+Report poiseuille(int refine) {
+  // Centre-line u/u_max of the series at 0.0225, 0.045, 0.1125, 0.225 s (benchmarks.md); then
+  // the steady state at t = 45 × 0.0225 s ≈ 1 s (the slowest mode has decayed to e^−π² ~ 5e-5).
+  const std::vector<double> times{0.0225, 0.045, 0.1125, 0.225, 45 * 0.0225};
+  const std::vector<double> centre_reference{0.1786, 0.3388, 0.6600, 0.8880, 1.0};
+  std::string info;
+  const auto profiles = run_poiseuille(20 * refine, times, info);
+  Report rep;
+  rep.title = fmt::format("SPH plane Poiseuille flow from rest, 2-D, {} rows across", 20 * refine);
+  rep.reference = "series solution (Morris, Fox & Zhu 1997, sec. 4.1)";
+  rep.lines.push_back(info);
+  for (std::size_t i = 0; i < profiles.size(); ++i) {
+    const Profile& p = profiles[i];
+    rep.lines.push_back(fmt::format(
+        "t = {:.4f} s: centre u/u_max SPH {:.4f}, series {:.4f} (table {:.4f}); profile max "
+        "error {:.2f} % of u_max; wall drag / M F {:.4f} (series {:.4f})",
+        p.t_s, p.centre_sph, p.centre_exact, centre_reference[i], 100.0 * p.max_error, p.drag,
+        p.drag_exact));
+    rep.series["t_s"].push_back(p.t_s);
+    rep.series["centre_u_over_umax"].push_back(p.centre_sph);
+    rep.series["centre_series"].push_back(p.centre_exact);
+    // The series on the centre line reproduces the table (a check of the series itself).
+    rep.checks.push_back(abs_at_most(fmt::format("series centre line - table, t = {:.4g} s", p.t_s),
+                                     series_u(0.5 * kL, p.t_s) / kUmax - centre_reference[i],
+                                     1e-4));
+    rep.checks.push_back(
+        at_most(fmt::format("profile max error / u_max, t = {:.4g} s", p.t_s), p.max_error, 0.02));
+    // The load on the walls (what couplings and torques read) follows the series' wall shear,
+    // to the same 2 % (of the steady load M F) as the profile whose slope sets it; at steady
+    // state the walls carry the whole body force.
+    rep.checks.push_back(abs_at_most(fmt::format("wall drag / M F - series, t = {:.4g} s", p.t_s),
+                                     p.drag - p.drag_exact, 0.02));
+  }
+  return rep;
+}
+
+Report run_sph_poiseuille(const config::Config& cfg) {
+  return poiseuille(refine_from(cfg));
+}
+
+}  // namespace millsim::verification
