@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "millsim/config/config.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/verification/schema.hpp"
 
 namespace millsim::app {
 
@@ -16,7 +17,7 @@ CLI::App* add_keys(CLI::App& app, KeysArgs& args) {
 
 int run_keys(const KeysArgs& args) {
   std::cout
-      << (args.verification ? config::verification_schema() : config::scenario_schema()).markdown();
+      << (args.verification ? verification::schema() : config::scenario_schema()).markdown();
   return kExitOk;
 }
 

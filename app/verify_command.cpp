@@ -6,7 +6,8 @@
 #include "commands.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
-#include "millsim/sim/verification.hpp"
+#include "millsim/verification/registry.hpp"
+#include "millsim/verification/schema.hpp"
 
 namespace millsim::app {
 
@@ -27,10 +28,10 @@ CLI::App* add_verify(CLI::App& app, VerifyArgs& args) {
 
 int run_verify(const VerifyArgs& args) {
   const auto cfg = millsim::config::load_config(args.case_file, args.sets,
-                                                millsim::config::verification_schema());
+                                                millsim::verification::schema());
   if (!args.out_dir.empty()) std::filesystem::create_directories(args.out_dir);
   if (args.threads > 0) millsim::set_thread_count(args.threads);
-  const millsim::sim::verify::Report rep = millsim::sim::verify::run(cfg);
+  const millsim::verification::Report rep = millsim::verification::run(cfg);
   fmt::print("{}\nreference: {}\n", rep.title, rep.reference);
   for (const auto& line : rep.lines) fmt::print("  {}\n", line);
   for (const auto& c : rep.checks)
