@@ -9,8 +9,14 @@ analysis::Ledgers EnergyRecord::ledgers() const {
   return l;
 }
 
+// The ledgers the parts keep decide the columns (before the first evaluation, so without asking
+// the parts for their values).
 void EnergyRecord::open() {
-  csv_ = p_.folder.open_csv("energy.csv", balance_.columns(ledgers()), mark_);
+  analysis::Ledgers kept;
+  if (p_.structure) kept.structure = fem::FeEnergy{};
+  if (p_.balls_on_structure) kept.exchange_J = 0.0;
+  if (p_.pulp) kept.pulp = sph::SphEnergy{};
+  csv_ = p_.folder.open_csv("energy.csv", balance_.columns(kept), mark_);
 }
 
 void EnergyRecord::start() {
