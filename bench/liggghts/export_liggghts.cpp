@@ -31,6 +31,7 @@
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/core/rotation.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/geometry/stl.hpp"
 #include "millsim/io/json_file.hpp"
@@ -72,7 +73,7 @@ std::string num(double v) {
 
 void write_meshes(const millsim::dem::DemSystem& dem, double angle_rad, const fs::path& dir,
                   std::vector<std::string>& names) {
-  const millsim::Mat3 rot = millsim::dem::rotation_z(angle_rad);
+  const millsim::Mat3 rot = millsim::rotation_z(angle_rad);
   for (const auto& body : dem.walls_body_frame()) {
     millsim::geometry::TriangleMesh lab = body;
     for (Vec3& p : lab.nodes_m) p = rot * p;

@@ -3,16 +3,9 @@
 #include <fmt/format.h>
 
 #include "millsim/core/error.hpp"
+#include "millsim/core/rotation.hpp"
 
 namespace millsim::coupling {
-
-namespace {
-
-Mat3 rotation_about_z(double angle_rad) {
-  return Eigen::AngleAxisd(angle_rad, Vec3::UnitZ()).toRotationMatrix();
-}
-
-}  // namespace
 
 SphFemCoupling::SphFemCoupling(const geometry::Surface& structure, double angle_rad,
                                double omega_rad_s, Index surface_index)
@@ -41,7 +34,7 @@ void SphFemCoupling::place_wall(const geometry::Surface& structure, double angle
   wall_.velocities_m_s = structure.velocities_m_s;
   wall_.clear_forces();
   wall_.accelerations_m_s2.assign(wall_.nodes_m.size(), Vec3::Zero());
-  const Mat3 back = rotation_about_z(angle_rad).transpose();
+  const Mat3 back = rotation_z(angle_rad).transpose();
   body_m_.resize(wall_.nodes_m.size());
   for (std::size_t i = 0; i < wall_.nodes_m.size(); ++i) body_m_[i] = back * wall_.nodes_m[i];
 }
@@ -49,7 +42,7 @@ void SphFemCoupling::place_wall(const geometry::Surface& structure, double angle
 void SphFemCoupling::move_wall(const geometry::Surface& structure, double angle_rad,
                                double omega_rad_s, double dt_s) {
   check_fits(structure);
-  const Mat3 rot = rotation_about_z(angle_rad);
+  const Mat3 rot = rotation_z(angle_rad);
   const Mat3 back = rot.transpose();
   for (std::size_t i = 0; i < wall_.nodes_m.size(); ++i) {
     const Vec3& x = structure.nodes_m[i];

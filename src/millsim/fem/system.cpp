@@ -10,6 +10,7 @@
 
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/core/rotation.hpp"
 
 namespace millsim::fem {
 
@@ -26,10 +27,6 @@ FaceKey face_key(const Face& f) {
   FaceKey k = f.nodes;
   std::sort(k.begin(), k.end());  // -1 of a triangle sorts first
   return k;
-}
-
-Mat3 rotation_z(double angle_rad) {
-  return Eigen::AngleAxisd(angle_rad, Vec3::UnitZ()).toRotationMatrix();
 }
 
 std::string region_text(Region r, int lifter) {

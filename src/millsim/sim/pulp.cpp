@@ -8,6 +8,7 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/core/rotation.hpp"
 #include "millsim/dem/system.hpp"
 #include "millsim/sph/lattice.hpp"
 
@@ -174,7 +175,7 @@ void PulpModel::hold_pulp_inside_boundary(double boundary_limit) {
 }
 
 void PulpModel::move_walls(double angle_rad, double omega_rad_s) {
-  const Mat3 rot = dem::rotation_z(angle_rad);
+  const Mat3 rot = rotation_z(angle_rad);
   for (std::size_t k = 0; k < body_.size(); ++k) {
     auto& surf = surfaces_[k];
     const auto& nodes = body_[k].nodes_m;
@@ -224,7 +225,7 @@ std::size_t PulpModel::inside_balls(const dem::Balls& balls) const {
 }
 
 std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
-  const Mat3 rot = dem::rotation_z(angle_rad);
+  const Mat3 rot = rotation_z(angle_rad);
   std::vector<Vec3> points;
   for (const auto& pr : probes_)
     points.push_back(pr.mill_frame ? Vec3(rot * pr.point_m) : pr.point_m);

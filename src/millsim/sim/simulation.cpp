@@ -15,6 +15,7 @@
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/core/rotation.hpp"
 #include "millsim/fem/gmsh.hpp"
 #include "millsim/geometry/stl.hpp"
 #include "millsim/io/csv.hpp"
@@ -784,7 +785,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   // the last SPH step (the pulp's state changes once per SPH step).
   std::vector<double> pulp_probe_now;
   auto write_probes = [&](double t, double angle) {
-    const Mat3 to_mill = dem::rotation_z(-angle);
+    const Mat3 to_mill = rotation_z(-angle);
     std::vector<double> row = {t};
     if (pulp) {
       if (pulp_probe_now.empty()) pulp_probe_now = pulp->probe_pressures_Pa(drive_.angle_at(t));
@@ -939,7 +940,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     const std::vector<Vec3> v = spread ? fe->gather_velocities() : fe->velocities_m_s();
     const std::vector<Vec3> a = spread ? fe->gather_accelerations() : fe->accelerations_m_s2();
     // Deformation: the displacement from the reference turned rigidly to the drive angle.
-    const Mat3 rot = dem::rotation_z(angle);
+    const Mat3 rot = rotation_z(angle);
     std::vector<Vec3> deformation(m.node_count());
     for (std::size_t n = 0; n < m.node_count(); ++n) deformation[n] = x[n] - rot * m.nodes_m[n];
     const std::size_t ne = fe->element_count();
@@ -1012,7 +1013,7 @@ nlohmann::json Simulation::run(const RunOptions& options) {
       return;
     }
     // The mill surfaces, turned to the current angle, as one polydata.
-    const Mat3 rot = dem::rotation_z(dem->wall_angle_rad());
+    const Mat3 rot = rotation_z(dem->wall_angle_rad());
     std::vector<Vec3> nodes;
     std::vector<geometry::Triangle> tris;
     std::vector<double> part;
