@@ -8,6 +8,9 @@
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/core/rotation.hpp"
+#include "millsim/dem/impact_energy.hpp"
+#include "millsim/dem/surface_contacts.hpp"
 #include "millsim/dem/wall_contact.hpp"
 
 namespace millsim::coupling {
@@ -17,11 +20,6 @@ namespace {
 // Nodes may move this fraction of the largest ball radius away from where the search grid saw
 // them before it is rebuilt (a steel lining moves micrometres, a rubber lifter millimetres).
 constexpr double kGridAllowanceFraction = 0.5;
-
-double impact_energy_J(const dem::ContactKinematics& kin) {
-  const double vn = kin.velocity_rel_m_s.dot(kin.normal);
-  return vn < 0.0 ? 0.5 * kin.m_eff_kg * vn * vn : 0.0;
-}
 
 }  // namespace
 
@@ -57,6 +55,7 @@ DemFemContact::DemFemContact(std::vector<dem::PairLaw> laws, std::vector<std::ui
     if (l >= laws_.size()) throw Error("DEM-FEM contact: a triangle names no contact law");
   for (const dem::PairLaw& law : laws_) weights_.push_back(dem::stability_weights(law));
   allowance_m_ = kGridAllowanceFraction * max_radius_m_;
+  merge_cos_ = std::cos(settings_.merge_angle_deg * kRadPerDeg);
   resize_per_ball(balls);
   grid_mesh_.name = surface.name;
   grid_mesh_.triangles = triangles_;
@@ -204,7 +203,7 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
   const std::size_t n = balls.size();
   const std::size_t nn = surface.node_count();
   if (surface.forces_N.size() != nn) surface.forces_N.assign(nn, Vec3::Zero());
-  const Mat3 rot = dem::rotation_z(frame_angle_rad);
+  const Mat3 rot = rotation_z(frame_angle_rad);
   const Mat3 rot_t = rot.transpose();
   frame_omega_rad_s_ = frame_omega_rad_s;
 
@@ -331,83 +330,49 @@ void DemFemContact::ball_contacts(std::size_t b, const dem::Balls& balls,
   overlap_ratio_[b] = 0.0;
   omega2_[b] = 0.0;
   count_[buffer_][b] = 0;
-  const auto& old_slots = slots_[buffer_ ^ 1][b];
-  const int old_count = count_[buffer_ ^ 1][b];
-  auto& new_slots = slots_[buffer_][b];
-
   const Vec3& x_lab = balls.position_m[b];
   const Vec3 x = rot.transpose() * x_lab;
   const double radius = balls.radius_m[b];
-  const auto [first, last] = grid_.candidate_range(x);
-  std::array<dem::WallCandidate, dem::kMaxWallCandidates> cand;
-  int nc = 0;
-  for (std::size_t k = first; k != last && nc < dem::kMaxWallCandidates; ++k) {
-    const Index t = grid_.ref(k).triangle;
-    const auto& tri = triangles_[t];
-    // Cheap rejection first: a ball farther than its radius from the triangle's plane.
-    if (std::abs(triangle_normal_[t].dot(x - body_nodes_[tri[0]])) >= radius) continue;
-    dem::WallCandidate c;
-    if (dem::sphere_triangle_candidate(x, radius, body_nodes_[tri[0]], body_nodes_[tri[1]],
-                                       body_nodes_[tri[2]], triangle_normal_[t], tri, 0, t, c))
-      cand[nc++] = c;
-  }
-  std::array<bool, dem::kMaxWallCandidates> keep{};
-  if (nc > 0)
-    dem::select_physical_contacts(
-        cand.data(), nc, std::cos(settings_.merge_angle_deg * kRadPerDeg),
-        [&](Index, Index t) -> const geometry::Triangle& { return triangles_[t]; }, keep.data());
-
-  std::array<bool, kMaxContacts> used{};
-  int new_count = 0;
-  for (int i = 0; i < nc && new_count < kMaxContacts; ++i) {
-    if (!keep[i]) continue;
-    const dem::WallCandidate& c = cand[i];
-    DemFemSlot& slot = new_slots[new_count++];
-    const auto& tri = triangles_[c.triangle];
-    slot.nodes = {tri[0], tri[1], tri[2]};
-    slot.weights =
-        dem::barycentric(c.point, body_nodes_[tri[0]], body_nodes_[tri[1]], body_nodes_[tri[2]]);
-    slot.wall.surface = 0;
-    slot.wall.point_body = c.point;
-    const int best = dem::match_history(
-        c.point, radius, old_count,
-        [&](int o) -> const Vec3& { return old_slots[o].wall.point_body; }, used.data());
-    slot.wall.history = best >= 0 ? old_slots[best].wall.history : dem::ContactHistory{};
-
-    const Vec3 nrm = rot * c.normal;
-    const Vec3 p = rot * c.point;
-    const Vec3 branch = p - x_lab;
-    Vec3 v_wall = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) v_wall += slot.weights[k] * surface.velocities_m_s[tri[k]];
-    const dem::ContactKinematics kin{
-        nrm,
-        c.overlap_m,
-        balls.velocity_m_s[b] + balls.omega_rad_s[b].cross(branch) - v_wall,
-        balls.omega_rad_s[b] - omega_frame,
-        radius,
-        balls.mass_kg[b]};
-    slot.wall.impact_J = best >= 0 ? 0.0 : impact_energy_J(kin);
-    const std::uint8_t law = triangle_law_[c.triangle];
-    const dem::ContactResult r = dem::evaluate_contact(laws_[law], kin, slot.wall.history, dt_s);
-    slot.force_N = r.force_N;
-    slot.rolling_torque_Nm = r.rolling_torque_Nm;
-    slot.wall_velocity_m_s = v_wall;
-    slot.wall.work = r.work;
-    slot.wall.point_lab = p;
-    elastic_[b] += r.elastic_energy_J;
-    overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
-    const dem::StabilityWeights& w = weights_[law];
-    omega2_[b] = std::max(omega2_[b], std::max(w.normal * r.normal_stiffness_N_m,
-                                               w.tangential * r.tangential_stiffness_N_m) /
-                                          kin.m_eff_kg);
-  }
-  count_[buffer_][b] = static_cast<std::uint8_t>(new_count);
-  // Contacts that ended take their spring energy with them: book it as dissipated.
-  for (int o = 0; o < old_count; ++o) {
-    if (used[o]) continue;
-    dissipated_tangential_[b] += old_slots[o].wall.history.tangential_energy_J;
-    dissipated_rolling_[b] += old_slots[o].wall.history.rolling_energy_J;
-  }
+  // Last evaluation's contacts are in the other buffer: read them there, write this one's here.
+  const dem::SurfaceScan scan = dem::surface_contacts(
+      dem::NodeTriangles(grid_, triangles_, body_nodes_, triangle_normal_), x, radius, merge_cos_,
+      slots_[buffer_ ^ 1][b], count_[buffer_ ^ 1][b], slots_[buffer_][b],
+      [](auto& slot) -> auto& { return slot.wall; },
+      [&](const dem::WallCandidate& c, DemFemSlot& slot, bool inherited) {
+        const auto& tri = triangles_[c.triangle];
+        slot.nodes = {tri[0], tri[1], tri[2]};
+        slot.weights = dem::barycentric(c.point, body_nodes_[tri[0]], body_nodes_[tri[1]],
+                                        body_nodes_[tri[2]]);
+        const Vec3 nrm = rot * c.normal;
+        const Vec3 p = rot * c.point;
+        const Vec3 branch = p - x_lab;
+        Vec3 v_wall = Vec3::Zero();
+        for (int k = 0; k < 3; ++k) v_wall += slot.weights[k] * surface.velocities_m_s[tri[k]];
+        const dem::ContactKinematics kin{
+            nrm,
+            c.overlap_m,
+            balls.velocity_m_s[b] + balls.omega_rad_s[b].cross(branch) - v_wall,
+            balls.omega_rad_s[b] - omega_frame,
+            radius,
+            balls.mass_kg[b]};
+        slot.wall.impact_J = inherited ? 0.0 : dem::impact_energy_J(kin);
+        const std::uint8_t law = triangle_law_[c.triangle];
+        const dem::ContactResult r =
+            dem::evaluate_contact(laws_[law], kin, slot.wall.history, dt_s);
+        slot.force_N = r.force_N;
+        slot.rolling_torque_Nm = r.rolling_torque_Nm;
+        slot.wall_velocity_m_s = v_wall;
+        slot.wall.work = r.work;
+        slot.wall.point_lab = p;
+        elastic_[b] += r.elastic_energy_J;
+        overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
+        const dem::StabilityWeights& w = weights_[law];
+        omega2_[b] = std::max(omega2_[b], std::max(w.normal * r.normal_stiffness_N_m,
+                                                   w.tangential * r.tangential_stiffness_N_m) /
+                                              kin.m_eff_kg);
+      },
+      dissipated_tangential_[b], dissipated_rolling_[b]);
+  count_[buffer_][b] = static_cast<std::uint8_t>(scan.contacts);
 }
 
 void DemFemContact::book_step(const dem::Balls& balls, double dt_s) {

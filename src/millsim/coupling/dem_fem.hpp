@@ -130,6 +130,7 @@ class DemFemContact {
   std::vector<geometry::Triangle> triangles_;
   std::vector<Vec3> triangle_normal_;  // unit normals of the current body-frame triangles
   double max_radius_m_ = 0.0;
+  double merge_cos_ = 1.0;    // cos of settings_.merge_angle_deg
   double allowance_m_ = 0.0;  // how far nodes may move from the grid's positions before a rebuild
   spatial::TriangleGrid grid_;
   geometry::TriangleMesh grid_mesh_;  // the body-frame surface the grid was built from

@@ -2,6 +2,9 @@
 // with the triangle surfaces of one rigid body rotating about the z axis (the mill), advanced by
 // velocity Verlet. Forces are gathered per ball in a fixed order, so results do not depend on the
 // number of threads.
+// Implemented by topic: system.cpp (construction, energy), neighbour_list.cpp, pair_contacts.cpp,
+// wall_forces.cpp, integrator.cpp (the step), diagnostics.cpp, state.cpp (checkpoints) and
+// distribute.cpp (ranks).
 #pragma once
 
 #include <array>
@@ -14,38 +17,13 @@
 #include "millsim/core/slabs.hpp"
 #include "millsim/dem/balls.hpp"
 #include "millsim/dem/contact_law.hpp"
+#include "millsim/dem/settings.hpp"
+#include "millsim/dem/state.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/spatial/cell_grid.hpp"
 #include "millsim/spatial/triangle_grid.hpp"
 
 namespace millsim::dem {
-
-struct DemSettings {
-  Vec3 gravity_m_s2 = Vec3(0.0, -9.80665, 0.0);
-  double dt_s = 1e-6;
-  double skin_m = 0.0;                         // Verlet skin; 0 picks 10 % of the largest radius
-  Vec3 domain_lower_m = Vec3::Constant(-1.0);  // balls leaving this box stop the run
-  Vec3 domain_upper_m = Vec3::Constant(1.0);
-  // Contacts of one ball with wall triangles whose normals differ by less than this are one
-  // contact (a faceted smooth wall); larger differences are real corners with two contacts.
-  double wall_merge_angle_deg = 10.0;
-  double max_overlap_fraction = 0.1;  // overlap / radius beyond which the run stops
-  // The space the walls enclose, as a cylinder about the z axis: a ball whose centre lies more
-  // than its radius outside it has passed through a wall and stops the run. Radius 0: no check.
-  double containment_radius_m = 0.0;
-  double containment_z_min_m = 0.0, containment_z_max_m = 0.0;
-  // Velocity Verlet is stable for a damped contact spring while Δt·ω < 2(√(1+ζ²) − ζ); the run
-  // stops when the stiffest contact mode (normal or tangential, at its current overlap) passes
-  // this fraction of that limit. Set-up refuses time steps beyond 0.8 of it at the reference
-  // impact speed (sim/limits.hpp), so 0.9 stops only impacts harder than the step was chosen for.
-  double stability_fraction = 0.9;
-};
-
-// Load the balls put on one wall surface during the last force evaluation (lab frame).
-struct WallLoad {
-  Vec3 force_N = Vec3::Zero();  // force of the balls on the wall
-  double torque_z_Nm = 0.0;     // moment of that force about the z axis
-};
 
 struct EnergyBudget {
   double kinetic_J = 0.0;
@@ -55,57 +33,6 @@ struct EnergyBudget {
   double dissipated_normal_J = 0.0;
   double dissipated_tangential_J = 0.0;
   double dissipated_rolling_J = 0.0;
-};
-
-// One contact of a ball with a wall surface, as kept from one step to the next.
-struct WallSlot {
-  Index surface = -1;
-  Vec3 point_body = Vec3::Zero();
-  ContactHistory history;
-  ContactWork work;               // of the last evaluation, booked after the final kick
-  Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
-  double impact_J = 0.0;          // normal impact energy if the contact began in that evaluation
-};
-
-// Everything a DemSystem carries from one step to the next, as plain values: what a checkpoint
-// stores. Restoring it continues the run bit for bit (the neighbour list and every per-contact
-// result of the last evaluation are part of it, so the next step sums the same terms in the same
-// order).
-struct DemState {
-  Balls balls;
-  double wall_angle_rad = 0.0, wall_omega_rad_s = 0.0;
-  long long steps = 0, rebuilds = 0;
-  double drive_torque_Nm = 0.0, drive_work_J = 0.0;
-  std::uint64_t pair_contacts = 0, wall_contacts = 0;
-  // Verlet list (CSR) with its histories and the per-pair results of the last evaluation.
-  std::vector<Index> start, partner;
-  std::vector<ContactHistory> pair_history;
-  std::vector<Vec3> position_at_build;
-  std::vector<Vec3> pair_force, pair_torque_i, pair_torque_j;
-  std::vector<double> pair_elastic;
-  std::vector<std::uint8_t> pair_active;
-  std::vector<ContactWork> pair_work;
-  std::vector<std::array<double, 2>> pair_arm;
-  // Wall contacts of the last evaluation: ball-major, kMaxWallContacts slots per ball.
-  std::vector<WallSlot> wall_slots;
-  std::vector<std::uint8_t> wall_slot_count;
-  std::vector<Vec3> wall_force, wall_torque;
-  std::vector<double> wall_drive_torque, wall_power, wall_elastic, wall_surface_torque;
-  std::vector<Vec3> wall_surface_force;
-  std::vector<WallLoad> wall_loads;
-  std::vector<double> dissipated_normal, dissipated_tangential, dissipated_rolling;
-  std::vector<double> overlap_ratio;
-  // Over ranks (DemSystem::distribute): the slabs, the global number and ownership of every ball
-  // held here (balls, and every per-ball array above, hold this rank's own balls and ghosts), the
-  // ghosts' traffic and the numbers of the balls the neighbour list was built on. One rank: ranks
-  // is 1 and the rest is empty.
-  int ranks = 1;
-  std::vector<double> slab_cuts_m;
-  std::vector<Index> gid;
-  std::vector<std::uint8_t> owned;
-  std::vector<std::vector<Index>> ghost_send, ghost_recv;
-  std::vector<Index> list_gid;
-  std::uint64_t global_balls = 0;
 };
 
 class DemSystem {
@@ -211,6 +138,7 @@ class DemSystem {
   std::vector<geometry::TriangleMesh> walls_;
   std::vector<std::string> wall_names_;
   DemSettings settings_;
+  double wall_merge_cos_ = 1.0;  // cos of settings_.wall_merge_angle_deg
   double max_radius_m_ = 0.0;
   double wall_angle_rad_ = 0.0;
   double wall_omega_rad_s_ = 0.0;
@@ -289,10 +217,5 @@ class DemSystem {
   std::size_t pair_contacts_ = 0;
   std::size_t wall_contacts_ = 0;
 };
-
-// Rotation about +z.
-inline Mat3 rotation_z(double angle_rad) {
-  return Eigen::AngleAxisd(angle_rad, Vec3::UnitZ()).toRotationMatrix();
-}
 
 }  // namespace millsim::dem
