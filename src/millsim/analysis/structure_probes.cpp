@@ -2,13 +2,13 @@
 
 #include <cmath>
 
-#include "millsim/dem/system.hpp"
+#include "millsim/core/rotation.hpp"
 
 namespace millsim::analysis {
 
 std::array<double, 6> read_probe(const fem::FeSystem& fe, const StructureProbe& p,
                                  double angle_rad) {
-  const Mat3 to_mill = dem::rotation_z(-angle_rad);
+  const Mat3 to_mill = rotation_z(-angle_rad);
   std::array<double, 6> v{};
   if (fe.owns_element(p.element)) {
     const Mat3 E = fe.green_strain(p.element);

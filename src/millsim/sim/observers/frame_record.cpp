@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include "millsim/core/constants.hpp"
+#include "millsim/core/rotation.hpp"
 #include "millsim/sim/observers/observers.hpp"
 
 namespace millsim::sim {
@@ -63,7 +64,7 @@ std::string FrameRecord::write_balls() const {
 // The mill surfaces, turned to the current angle, as one polydata.
 std::string FrameRecord::write_rigid_mill() const {
   const dem::DemSystem& dem = p_.balls->dem();
-  const Mat3 rot = dem::rotation_z(dem.wall_angle_rad());
+  const Mat3 rot = rotation_z(dem.wall_angle_rad());
   std::vector<Vec3> nodes;
   std::vector<geometry::Triangle> tris;
   std::vector<double> part;

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include "millsim/core/rotation.hpp"
 #include "millsim/sim/observers/observers.hpp"
 
 namespace millsim::sim {
@@ -108,7 +109,7 @@ std::string FrameRecord::write_structure(double angle) const {
   const std::vector<Vec3> v = spread ? fe.gather_velocities() : fe.velocities_m_s();
   const std::vector<Vec3> a = spread ? fe.gather_accelerations() : fe.accelerations_m_s2();
   // Deformation: the displacement from the reference turned rigidly to the drive angle.
-  const Mat3 rot = dem::rotation_z(angle);
+  const Mat3 rot = rotation_z(angle);
   std::vector<Vec3> deformation(m.node_count());
   for (std::size_t n = 0; n < m.node_count(); ++n) deformation[n] = x[n] - rot * m.nodes_m[n];
   const std::size_t ne = fe.element_count();
