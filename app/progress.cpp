@@ -91,8 +91,8 @@ void RunDisplay::operator()(const sim::Progress& p) {
         p.step != p.total_steps)
       return;
     settle_last_ = now;
-    std::fprintf(stderr, "settling the charge before the pulp is filled in: %.3f / %.3f s\n",
-                 p.t_s, p.end_time_s);
+    std::fprintf(stderr, "settling the charge before the pulp is filled in: %.3f / %.3f s\n", p.t_s,
+                 p.end_time_s);
     return;
   }
   if (!bar_) bar_.emplace(p.first_step, p.total_steps, p.end_time_s, interval_s_, now);

@@ -8,11 +8,11 @@
 #include <utility>
 
 #include "commands.hpp"
-#include "progress.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/parallel/mpi.hpp"
 #include "millsim/sim/checkpoint.hpp"
 #include "millsim/sim/simulation.hpp"
+#include "progress.hpp"
 #include "scenario_info.hpp"
 #include "stop_signal.hpp"
 

@@ -57,6 +57,15 @@ if(MILLSIM_BUILD_APP)
   endif()
 endif()
 
+# The reference runs: short runs of every cases/sala scenario compared bit for bit with
+# tests/reference (scripts/compare_reference.sh; a refactoring keeps every output). Not under the
+# sanitizers (slow there, and the sanitizers' own builds are not the references' optimised build).
+if(MILLSIM_BUILD_APP AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME reference.compare
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/compare_reference.sh $<TARGET_FILE:millsim>)
+  set_tests_properties(reference.compare PROPERTIES LABELS reference RUN_SERIAL TRUE)
+endif()
+
 # ThreadSanitizer canary (tsan preset only): a race-free and a racy parallel_for, to show that
 # TSan with Archer reports real races and no false ones (tests/sanitizers/tsan_canary.cpp).
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")

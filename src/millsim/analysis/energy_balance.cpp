@@ -26,8 +26,8 @@ double EnergyBalance::structure_residual_J(const fem::FeEnergy& f) const {
 // structure. For balls and structure the pulp is an outside supplier, like the drive.
 double EnergyBalance::total_supplied_J(const Ledgers& l) {
   double w = l.rigid_wall_work_J;
-  if (l.structure) w += l.structure->drive_work_J + l.structure->external_work_J -
-                        l.structure->coupling_work_J;
+  if (l.structure)
+    w += l.structure->drive_work_J + l.structure->external_work_J - l.structure->coupling_work_J;
   return w;
 }
 
@@ -97,7 +97,8 @@ std::vector<double> EnergyBalance::row(double t_s, const Ledgers& l) const {
                        f.drive_work_J, structure_residual_J(f)});
   }
   if (l.exchange_J)
-    r.insert(r.end(), {*l.exchange_J, residual + structure_residual_J(*l.structure) - *l.exchange_J});
+    r.insert(r.end(),
+             {*l.exchange_J, residual + structure_residual_J(*l.structure) - *l.exchange_J});
   if (l.pulp) {
     const sph::SphEnergy& p = *l.pulp;
     r.insert(r.end(), {p.kinetic_J, p.potential_J - refs_.pulp_potential0_J, p.internal_J,

@@ -2,8 +2,8 @@
 // torque_by_angle.csv, the mean torque in each angle bin, both laid out like the SALA lab's files.
 #pragma once
 
-#include <filesystem>
 #include <array>
+#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 // Checkpoints: the complete state of a run (every part: the systems, the couplings with their
 // contact histories, the observers' accumulators, schedules and output positions), written in a
-// versioned, checksummed binary file (io/binary.hpp) so that `millsim run --resume DIR` continues the run
-// with the same results as if it had never stopped.
+// versioned, checksummed binary file (io/binary.hpp) so that `millsim run --resume DIR` continues
+// the run with the same results as if it had never stopped.
 //
 // Files in the run folder: checkpoint.bin (the latest) and checkpoint.prev.bin (the one before).
 // checkpoint.bin is replaced atomically (temp file, fsync, rename), so a crash or a full disk

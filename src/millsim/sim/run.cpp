@@ -11,28 +11,12 @@
 #include "millsim/core/wall_clock.hpp"
 #include "millsim/io/files.hpp"
 #include "millsim/io/json_file.hpp"
-#include "millsim/sim/observers/observers.hpp"
+#include "millsim/sim/assembly.hpp"
 #include "millsim/sim/simulation.hpp"
 
 namespace millsim::sim {
 
 namespace {
-
-// Every part of a run, built over what the Simulation owns: the systems, their couplings and
-// the observers, in the order they act.
-struct Assembly {
-  std::optional<BallsSystem> balls;
-  std::optional<StructureSystem> structure;
-  std::optional<PulpSystem> pulp;
-  std::optional<BallsOnStructure> balls_on_structure;
-  std::optional<PulpOnBalls> pulp_on_balls;
-  std::optional<PulpOnStructure> pulp_on_structure;
-  std::optional<Scheduler> scheduler;
-  std::optional<RunParts> parts;
-  std::vector<std::unique_ptr<Observer>> observers;
-  std::vector<Observer*> observer_list;
-  std::vector<Part*> everything;  // systems, couplings, observers: the checkpoint's parts
-};
 
 // A folder removed when the run ends (the other ranks' scratch outputs).
 struct ScratchGuard {
@@ -42,6 +26,67 @@ struct ScratchGuard {
     if (!dir.empty()) std::filesystem::remove_all(dir, e);
   }
 };
+
+// Every part of the run restored from a checkpoint of the same scenario; a part the checkpoint
+// holds and the run lacks (or the reverse) is an error naming it.
+void restore_parts(const Checkpoint& c, RunAssembly& a) {
+  for (const CheckpointPart& cp : c.parts)
+    if (std::none_of(a.parts().begin(), a.parts().end(),
+                     [&](const Part* p) { return cp.name == p->name(); }))
+      throw Error(fmt::format("the checkpoint holds the state of a {} this scenario does not have",
+                              cp.name));
+  for (Part* p : a.parts()) load_part(c, *p);
+  a.scheduler().after_restore();
+}
+
+// When to checkpoint: every checkpoint.interval_s of simulated time and every
+// checkpoint.wall_interval_s of wall-clock time (over ranks the ranks agree every 16 steps).
+class Checkpointer {
+ public:
+  Checkpointer(const Scenario& s, const Comm& comm, const RunAssembly& a, std::filesystem::path dir,
+               WallClock::time_point start)
+      : s_(s), comm_(comm), a_(a), dir_(std::move(dir)), start_(start), last_(start) {}
+  bool due(RunClock& clock, double t_s) {
+    bool due = false;
+    if (s_.checkpoint.interval_s > 0.0 && t_s >= clock.next_checkpoint_s - 1e-12) {
+      clock.next_checkpoint_s += s_.checkpoint.interval_s;
+      due = true;
+    }
+    if (s_.checkpoint.wall_interval_s > 0.0) {
+      bool wall_due = seconds_since(last_) >= s_.checkpoint.wall_interval_s;
+      if (comm_.size() > 1) wall_due = clock.step % 16 == 0 && comm_.any(wall_due);
+      due = due || wall_due;
+    }
+    return due;
+  }
+  // Over ranks each writes its own state into the run folder (rank 0's is checkpoint.bin).
+  void write(const RunClock& clock, double t_s) {
+    Checkpoint c;
+    c.millsim_version = MILLSIM_VERSION;
+    c.scenario_source = s_.source;
+    c.scenario_text = s_.canonical_text;
+    c.time_s = t_s;
+    c.clock = clock;
+    c.clock.wall_time_s = clock.wall_time_s + seconds_since(start_);
+    for (const Part* p : a_.parts()) save_part(c, *p);
+    write_checkpoint(dir_, c, comm_.rank());
+    last_ = WallClock::now();
+  }
+
+ private:
+  const Scenario& s_;
+  const Comm& comm_;
+  const RunAssembly& a_;
+  std::filesystem::path dir_;
+  WallClock::time_point start_, last_;
+};
+
+// A stop asked for by a signal; over ranks it reaches each at its own step, so they agree every
+// 16 steps.
+bool stop_now(const RunOptions& options, const Comm& comm, long long step) {
+  const bool stop = options.stop_requested && options.stop_requested->load();
+  return comm.size() > 1 ? step % 16 == 0 && comm.any(stop) : stop;
+}
 
 }  // namespace
 
@@ -66,134 +111,61 @@ nlohmann::json Simulation::run(const RunOptions& options) {
     fs::remove(options.out_dir / checkpoint_file_name(comm.rank()), ec);
     fs::remove(options.out_dir / checkpoint_file_name(comm.rank(), true), ec);
   }
-  io::write_file_atomic(out / "scenario.toml", "# Every key of the run's scenario, defaults included (" +
-                                                   s.source.string() + ")\n" + s.canonical_text);
+  io::write_file_atomic(out / "scenario.toml",
+                        "# Every key of the run's scenario, defaults included (" +
+                            s.source.string() + ")\n" + s.canonical_text);
   const auto wall_start = WallClock::now();
 
-  // The systems (in the order their torques add up), the couplings, the observers.
-  const double settling = s.torque.settling_time_s;
-  Assembly a;
-  std::vector<System*> systems;
-  if (dem_) systems.push_back(&a.balls.emplace(*dem_, drive_, comm));
-  if (pulp_)
-    systems.push_back(&a.pulp.emplace(*pulp_, drive_, comm, info_.pulp_particles, settling,
-                                      s.pulp.max_leaked_fraction));
-  if (fe_) systems.push_back(&a.structure.emplace(*fe_, drive_, comm, settling, structure_settled_));
-  Scheduler& scheduler = a.scheduler.emplace(systems);
-  std::vector<Coupling*> couplings;
-  if (contact_)
-    couplings.push_back(
-        &a.balls_on_structure.emplace(*a.balls, *a.structure, *contact_, drive_, settling));
-  if (a.pulp && a.balls)
-    couplings.push_back(&a.pulp_on_balls.emplace(*a.balls, *a.pulp, pulp_->mutable_system(),
-                                                 *pulp_->ball_coupling(),
-                                                 scheduler.step_of_s(*a.pulp), comm, &*pulp_));
-  if (a.pulp && a.structure && a.balls)
-    couplings.push_back(&a.pulp_on_structure.emplace(*a.pulp, *a.structure,
-                                                     *pulp_->structure_coupling(), drive_,
-                                                     scheduler.step_of_s(*a.pulp), comm));
-  scheduler.couple(couplings);
-  RunParts& parts = a.parts.emplace(
-      RunParts{s, drive_, comm, folder, scheduler, nullptr, nullptr, nullptr, nullptr, {}});
-  parts.balls = a.balls ? &*a.balls : nullptr;
-  parts.structure = a.structure ? &*a.structure : nullptr;
-  parts.pulp = a.pulp ? &*a.pulp : nullptr;
-  parts.balls_on_structure = a.balls_on_structure ? &*a.balls_on_structure : nullptr;
-  parts.all.assign(systems.begin(), systems.end());
-  parts.all.insert(parts.all.end(), couplings.begin(), couplings.end());
-  a.observers.push_back(std::make_unique<TorqueRecord>(parts));
-  a.observers.push_back(std::make_unique<ImpactRecord>(parts));
-  a.observers.push_back(std::make_unique<EnergyRecord>(parts));
-  a.observers.push_back(std::make_unique<ShapeRecord>(parts));
-  a.observers.push_back(std::make_unique<ProbeRecord>(parts, probes_));
-  a.observers.push_back(std::make_unique<FrameRecord>(parts));
-  for (auto& o : a.observers) a.observer_list.push_back(o.get());
-  a.everything = parts.all;
-  a.everything.insert(a.everything.end(), a.observer_list.begin(), a.observer_list.end());
-
+  RunAssembly a(s, drive_, comm, folder,
+                {dem_.get(), fe_.get(), pulp_.get(), contact_.get(), &probes_, info_.pulp_particles,
+                 structure_settled_});
+  Scheduler& scheduler = a.scheduler();
+  const double dt = scheduler.dt_s();
   RunClock clock;
   if (resuming) {
-    const Checkpoint& c = *resume_;
-    for (const CheckpointPart& cp : c.parts)
-      if (std::none_of(a.everything.begin(), a.everything.end(),
-                       [&](const Part* p) { return cp.name == p->name(); }))
-        throw Error(fmt::format("the checkpoint holds the state of a {} this scenario does not have",
-                                cp.name));
-    for (Part* p : a.everything) load_part(c, *p);
-    clock = c.clock;
-    scheduler.after_restore();
+    restore_parts(*resume_, a);
+    clock = resume_->clock;
     ++clock.restarts;
+    resume_.reset();
   }
-  for (Observer* o : a.observer_list) o->open();
+  for (Observer* o : a.observers()) o->open();
   if (!resuming) {
     scheduler.initialise(0.0);
-    for (Observer* o : a.observer_list) o->start();
+    for (Observer* o : a.observers()) o->start();
     clock.next_checkpoint_s = s.checkpoint.interval_s;
   }
-  const double dt = scheduler.dt_s();
   if (s.checkpoint.interval_s > 0.0 && clock.next_checkpoint_s <= 0.0)
     clock.next_checkpoint_s = static_cast<double>(clock.step) * dt + s.checkpoint.interval_s;
-  resume_.reset();
 
-  auto last_checkpoint = wall_start;
-  auto write_checkpoint_now = [&](double t) {
-    Checkpoint c;
-    c.millsim_version = MILLSIM_VERSION;
-    c.scenario_source = s.source;
-    c.scenario_text = s.canonical_text;
-    c.time_s = t;
-    c.clock = clock;
-    c.clock.wall_time_s = clock.wall_time_s + seconds_since(wall_start);
-    for (const Part* p : a.everything) save_part(c, *p);
-    // Over ranks each writes its own state into the run folder (rank 0's is checkpoint.bin).
-    write_checkpoint(options.out_dir, c, comm.rank());
-    last_checkpoint = WallClock::now();
-  };
-
+  Checkpointer checkpoints(s, comm, a, options.out_dir, wall_start);
   const long long total_steps = info_.steps;
   const long long first_step = clock.step;
-  const bool spread = comm.size() > 1;
   const bool report = options.progress && options.report;
   bool interrupted = false;
   double t = static_cast<double>(clock.step) * dt;
   while (clock.step < total_steps) {
-    bool stop = options.stop_requested && options.stop_requested->load();
-    // Over ranks the signal reaches each at its own step: they agree every 16 steps.
-    if (spread) stop = clock.step % 16 == 0 && comm.any(stop);
-    if (stop) {
+    if (stop_now(options, comm, clock.step)) {
       interrupted = true;
       break;
     }
     ++clock.step;
     t = static_cast<double>(clock.step) * dt;
-    const bool outer_stepped = scheduler.step(clock.step, a.observer_list);
-    for (Part* p : parts.all) p->after_run_step(t, dt);
+    const bool outer_stepped = scheduler.step(clock.step, a.observers());
+    for (Part* p : a.physics()) p->after_run_step(t, dt);
     const double angle = drive_.angle_at(t);
-    for (Observer* o : a.observer_list) o->observe(t, angle, outer_stepped);
-    bool checkpoint_due = false;
-    if (s.checkpoint.interval_s > 0.0 && t >= clock.next_checkpoint_s - 1e-12) {
-      clock.next_checkpoint_s += s.checkpoint.interval_s;
-      checkpoint_due = true;
-    }
-    if (s.checkpoint.wall_interval_s > 0.0) {
-      bool wall_due = seconds_since(last_checkpoint) >= s.checkpoint.wall_interval_s;
-      // Each rank has its own clock: over ranks they agree every 16 steps.
-      if (spread) wall_due = clock.step % 16 == 0 && comm.any(wall_due);
-      if (wall_due) checkpoint_due = true;
-    }
-    if (checkpoint_due && clock.step < total_steps) write_checkpoint_now(t);
+    for (Observer* o : a.observers()) o->observe(t, angle, outer_stepped);
+    if (checkpoints.due(clock, t) && clock.step < total_steps) checkpoints.write(clock, t);
     if (report)
-      options.report({Progress::Stage::running, clock.step, first_step, total_steps, t,
-                      s.end_time_s});
+      options.report(
+          {Progress::Stage::running, clock.step, first_step, total_steps, t, s.end_time_s});
   }
   if (report)
     options.report({Progress::Stage::done, clock.step, first_step, total_steps, t, s.end_time_s});
   // The checkpoint comes before the closing rows and frame, so that a resumed run drops them and
   // its files continue exactly as an uninterrupted run's would.
-  if (s.checkpoint.at_end) write_checkpoint_now(t);
-  for (Observer* o : a.observer_list) o->finish(t);
+  if (s.checkpoint.at_end) checkpoints.write(clock, t);
+  for (Observer* o : a.observers()) o->finish(t);
 
-  const double elapsed_s = std::max(seconds_since(wall_start), 1e-9);
   nlohmann::json j;
   summarise_build(j);
   j["completed"] = !interrupted;
@@ -203,16 +175,17 @@ nlohmann::json Simulation::run(const RunOptions& options) {
   j["wall_time_s"] = clock.wall_time_s + seconds_since(wall_start);
   j["restarts"] = clock.restarts;
   // Throughput of this part of the run (a resumed run's earlier parts are not timed here).
+  const double elapsed_s = std::max(seconds_since(wall_start), 1e-9);
   const double steps_done = static_cast<double>(clock.step - first_step);
   j["ball_steps_per_s"] = steps_done * static_cast<double>(info_.balls) / elapsed_s;
   if (fe_)
-    j["element_steps_per_s"] = steps_done * fe_substeps_ * static_cast<double>(info_.fe_elements) /
-                               elapsed_s;
+    j["element_steps_per_s"] =
+        steps_done * fe_substeps_ * static_cast<double>(info_.fe_elements) / elapsed_s;
   if (pulp_)
-    j["pulp_particle_steps_per_s"] = steps_done / scheduler.rate(*a.pulp) *
-                                     static_cast<double>(info_.pulp_particles) / elapsed_s;
-  if (!couplings.empty()) j["time_split_s"] = scheduler.timing();
-  for (const Part* p : a.everything) p->summarise(j);
+    j["pulp_particle_steps_per_s"] =
+        steps_done / a.pulp_rate() * static_cast<double>(info_.pulp_particles) / elapsed_s;
+  if (a.coupled()) j["time_split_s"] = scheduler.timing();
+  for (const Part* p : a.parts()) p->summarise(j);
   io::write_json_atomic(out / "summary.json", j);
   return j;
 }

@@ -9,8 +9,8 @@
 
 #include <optional>
 
-#include "millsim/core/comm.hpp"
 #include <functional>
+#include "millsim/core/comm.hpp"
 
 #include "millsim/analysis/structure_probes.hpp"
 #include "millsim/coupling/dem_fem.hpp"

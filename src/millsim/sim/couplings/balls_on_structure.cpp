@@ -16,7 +16,8 @@ void BallsOnStructure::evaluate(double t_s) {
                       dem.external_force_N(), dem.external_torque_Nm());
   } catch (const InstabilityError& e) {
     // The contact's diagnosis does not know the clock: name the time here.
-    throw InstabilityError(fmt::format("at t = {:.6g} s (step {}): {}", t_s, dem.steps(), e.what()));
+    throw InstabilityError(
+        fmt::format("at t = {:.6g} s (step {}): {}", t_s, dem.steps(), e.what()));
   }
   fe.gather_surface_loads(surface.forces_N);  // over ranks: each share to the nodes' owners
   held_N_ = surface.forces_N;

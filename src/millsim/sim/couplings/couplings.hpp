@@ -18,9 +18,8 @@ namespace millsim::sim {
 // structure's impulse Σ F Δt/n equals the balls' F Δt exactly.
 class BallsOnStructure final : public Coupling {
  public:
-  BallsOnStructure(BallsSystem& balls, StructureSystem& structure,
-                   coupling::DemFemContact& contact, const DriveProfile& drive,
-                   double settling_time_s)
+  BallsOnStructure(BallsSystem& balls, StructureSystem& structure, coupling::DemFemContact& contact,
+                   const DriveProfile& drive, double settling_time_s)
       : balls_(balls),
         structure_(structure),
         contact_(contact),
@@ -96,9 +95,8 @@ class PulpOnBalls final : public Coupling {
 // in the first sub-step after the SPH step's start.
 class PulpOnStructure final : public Coupling {
  public:
-  PulpOnStructure(PulpSystem& pulp, StructureSystem& structure,
-                  coupling::SphFemCoupling& coupling, const DriveProfile& drive, double sph_dt_s,
-                  const Comm& comm)
+  PulpOnStructure(PulpSystem& pulp, StructureSystem& structure, coupling::SphFemCoupling& coupling,
+                  const DriveProfile& drive, double sph_dt_s, const Comm& comm)
       : pulp_(pulp),
         structure_(structure),
         coupling_(coupling),

@@ -61,22 +61,21 @@ void EnergyRecord::summarise(nlohmann::json& j) const {
   const dem::EnergyBudget& s = balance_.references().drive_start;
   j["energy_balance_error"] = balance_.balance_error(l);
   if (l.exchange_J) j["charge_energy_balance_error"] = balance_.charge_balance_error(l);
-  j["energy_J"] = {
-      {"drive_work", e.drive_work_J - s.drive_work_J},
-      {"kinetic_change", e.kinetic_J - s.kinetic_J},
-      {"potential_change", e.potential_J - s.potential_J},
-      {"elastic_change", e.elastic_J - s.elastic_J},
-      {"dissipated_normal", e.dissipated_normal_J - s.dissipated_normal_J},
-      {"dissipated_tangential", e.dissipated_tangential_J - s.dissipated_tangential_J},
-      {"dissipated_rolling", e.dissipated_rolling_J - s.dissipated_rolling_J}};
+  j["energy_J"] = {{"drive_work", e.drive_work_J - s.drive_work_J},
+                   {"kinetic_change", e.kinetic_J - s.kinetic_J},
+                   {"potential_change", e.potential_J - s.potential_J},
+                   {"elastic_change", e.elastic_J - s.elastic_J},
+                   {"dissipated_normal", e.dissipated_normal_J - s.dissipated_normal_J},
+                   {"dissipated_tangential", e.dissipated_tangential_J - s.dissipated_tangential_J},
+                   {"dissipated_rolling", e.dissipated_rolling_J - s.dissipated_rolling_J}};
   if (l.pulp) {
     const sph::SphEnergy& pe = *l.pulp;
-    j["pulp_energy_J"] = {{"kinetic", pe.kinetic_J},
-                          {"potential_change",
-                           pe.potential_J - balance_.references().pulp_potential0_J},
-                          {"internal", pe.internal_J},
-                          {"wall_work", pe.wall_work_J},
-                          {"dissipated", pe.dissipated_J}};
+    j["pulp_energy_J"] = {
+        {"kinetic", pe.kinetic_J},
+        {"potential_change", pe.potential_J - balance_.references().pulp_potential0_J},
+        {"internal", pe.internal_J},
+        {"wall_work", pe.wall_work_J},
+        {"dissipated", pe.dissipated_J}};
   }
 }
 

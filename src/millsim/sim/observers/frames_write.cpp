@@ -56,8 +56,8 @@ std::pair<std::string, std::string> FrameRecord::write_pulp() const {
       structure_copy.nodes_m[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
   }
   for (std::size_t w = 0; w < pulp.mill_surfaces().size(); ++w) {
-    const bool copy =
-        spread && pulp.structure_coupling() && pulp.mill_surfaces()[w] == &pulp.structure_coupling()->wall();
+    const bool copy = spread && pulp.structure_coupling() &&
+                      pulp.mill_surfaces()[w] == &pulp.structure_coupling()->wall();
     const auto& surf = copy ? structure_copy : *pulp.mill_surfaces()[w];
     const auto& forces = all_node_forces[w];
     const Index base = static_cast<Index>(nodes.size());

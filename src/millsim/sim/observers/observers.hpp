@@ -84,8 +84,7 @@ class EnergyRecord final : public Observer {
 // (rigid walls and the FE structure), collisions.csv.
 class ImpactRecord final : public Observer {
  public:
-  explicit ImpactRecord(const RunParts& parts)
-      : p_(parts), impacts_({"ball_ball", "ball_liner"}) {}
+  explicit ImpactRecord(const RunParts& parts) : p_(parts), impacts_({"ball_ball", "ball_liner"}) {}
   const char* name() const override { return "impacts"; }
   void observe(double t_s, double angle_rad, bool outer_stepped) override;
   void finish(double t_s) override;

@@ -29,7 +29,8 @@ void ProbeRecord::after_substep(double t_s) {
 void ProbeRecord::write_structure_row(double t_s) {
   std::vector<double> row = {t_s};
   if (p_.pulp) {
-    if (pulp_now_Pa_.empty()) pulp_now_Pa_ = p_.pulp->pulp().probe_pressures_Pa(p_.drive.angle_at(t_s));
+    if (pulp_now_Pa_.empty())
+      pulp_now_Pa_ = p_.pulp->pulp().probe_pressures_Pa(p_.drive.angle_at(t_s));
     row.insert(row.end(), pulp_now_Pa_.begin(), pulp_now_Pa_.end());
   }
   const fem::FeSystem& fe = p_.structure->fe();
