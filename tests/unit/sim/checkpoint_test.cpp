@@ -16,6 +16,7 @@
 #include "millsim/core/parallel.hpp"
 #include "millsim/dem/state_fields.hpp"
 #include "millsim/io/archive.hpp"
+#include "millsim/io/binary.hpp"
 #include "millsim/io/files.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
@@ -246,3 +247,20 @@ TEST(Checkpoint, ACheckpointOfAnotherScenarioIsRefused) {
 }
 
 }  // namespace
+
+// A checkpoint of the format before the run was made of parts (version 11) is refused, naming
+// both versions.
+TEST(Checkpoint, AnOlderFormatIsRefusedNamingBothVersions) {
+  const fs::path dir = fresh_folder("old_format");
+  millsim::io::write_container_file(dir / millsim::sim::kCheckpointFile, 11, "payload");
+  try {
+    millsim::sim::read_checkpoint(dir / millsim::sim::kCheckpointFile);
+    FAIL() << "an old checkpoint was read";
+  } catch (const millsim::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("version 11"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::to_string(millsim::sim::kCheckpointFormatVersion)), std::string::npos)
+        << what;
+  }
+  fs::remove_all(dir);
+}
