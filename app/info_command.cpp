@@ -2,6 +2,7 @@
 #include "commands.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/parallel/mpi.hpp"
+#include "millsim/sim/scenario_keys.hpp"
 #include "millsim/sim/simulation.hpp"
 #include "scenario_info.hpp"
 
@@ -17,12 +18,15 @@ CLI::App* add_info(CLI::App& app, InfoArgs& args) {
   return info;
 }
 
-int run_info(const InfoArgs& args) {
+int run_info(const InfoArgs& args) try {
   const config::Config cfg = config::load_config(args.case_file, args.sets);
   sim::Simulation simulation(load_scenario(cfg, 0, ""));
   if (parallel::world().rank() == 0)
     print_info(simulation, args.ranks > 0 ? args.ranks : parallel::world().size());
   return kExitOk;
+} catch (const Error& e) {
+  // The modules name the parameters to change in their terms: here they become scenario keys.
+  sim::rethrow_with_scenario_keys(e);
 }
 
 }  // namespace millsim::app

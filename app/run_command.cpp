@@ -11,6 +11,7 @@
 #include "millsim/core/error.hpp"
 #include "millsim/parallel/mpi.hpp"
 #include "millsim/sim/checkpoint.hpp"
+#include "millsim/sim/scenario_keys.hpp"
 #include "millsim/sim/simulation.hpp"
 #include "scenario_info.hpp"
 #include "stop_signal.hpp"
@@ -81,7 +82,7 @@ CLI::App* add_run(CLI::App& app, RunArgs& args) {
   return run;
 }
 
-int run_run(RunArgs args) {
+int run_run(RunArgs args) try {
   // From here on SIGINT and SIGTERM stop the run cleanly. One that comes while the scenario
   // is built (placing a large charge takes a while) stops the run before its first step,
   // with a checkpoint. Installed before the build, not just before the run loop: a process
@@ -136,6 +137,9 @@ int run_run(RunArgs args) {
     return kExitInterrupted;
   }
   return kExitOk;
+} catch (const Error& e) {
+  // The modules name the parameters to change in their terms: here they become scenario keys.
+  sim::rethrow_with_scenario_keys(e);
 }
 
 }  // namespace millsim::app

@@ -1,4 +1,5 @@
 // Exceptions with messages a user can act on. The CLI maps them to one line and an exit code.
+// A module's message names a parameter to change as {dem.dt_fraction} (core/parameter_refs.hpp).
 #pragma once
 
 #include <stdexcept>

@@ -265,8 +265,8 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
     if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction))
       throw InstabilityError(fmt::format(
           "overlap beyond the safe fraction: ball {} overlaps the FE structure surface by {:.3g} "
-          "of its radius (limit contact.max_overlap_fraction = {}): the impact was too fast for "
-          "the contact stiffness and time step; reduce contact.dt_fraction",
+          "of its radius (limit {{dem.max_overlap_fraction}} = {}): the impact was too fast for "
+          "the contact stiffness and time step; reduce {{dem.dt_fraction}}",
           gid_.empty() ? static_cast<Index>(b) : gid_[b], overlap_ratio_[b],
           settings_.max_overlap_fraction));
     if (!(dt_s * dt_s * omega2_[b] <= limit * limit)) {
@@ -275,8 +275,8 @@ void DemFemContact::evaluate(const dem::Balls& balls, geometry::Surface& surface
           "time step beyond the stability limit: a contact of ball {} with the FE structure is so "
           "stiff (effective omega = {:.4g} rad/s) that velocity Verlet needs dt < {:.4g} s; the "
           "run "
-          "stops above {} of that and dt is {:.4g} s: raise contact.reference_speed_m_s or reduce "
-          "contact.dt_fraction",
+          "stops above {} of that and dt is {:.4g} s: raise {{dem.reference_speed_m_s}} or reduce "
+          "{{dem.dt_fraction}}",
           gid_.empty() ? static_cast<Index>(b) : gid_[b], omega, 2.0 / omega,
           settings_.stability_fraction, dt_s));
     }

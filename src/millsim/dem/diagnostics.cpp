@@ -49,8 +49,8 @@ void DemSystem::check_state() const {
     if (what)
       throw InstabilityError(fmt::format(
           "non-finite value: ball {} has a non-finite {} at t = {:.6g} s (step {}): the "
-          "integration became unstable; reduce the time step (contact.dt_fraction or "
-          "contact.dt_s)",
+          "integration became unstable; reduce the time step ({{dem.dt_fraction}} or "
+          "{{dem.dt_s}})",
           gid_[b], what, t, steps_));
   }
   if (settings_.containment_radius_m > 0.0) {
@@ -66,9 +66,9 @@ void DemSystem::check_state() const {
         throw InstabilityError(fmt::format(
             "ball left the mill: ball {} passed through {} at t = {:.6g} s (step {}), centre at "
             "({:.4g}, {:.4g}, {:.4g}) m, {:.4g} m from the axis (the walls reach {:.4g} m, z in "
-            "[{:.4g}, {:.4g}] m): the liner surface has a gap (check mill.liner_stl), or the "
+            "[{:.4g}, {:.4g}] m): the liner surface has a gap (check {{dem.walls}}), or the "
             "impact was too fast for the contact stiffness and time step (reduce "
-            "contact.dt_fraction)",
+            "{{dem.dt_fraction}})",
             gid_[b], through_shell ? "the shell" : "an end wall", t, steps_, x.x(), x.y(), x.z(),
             rho, settings_.containment_radius_m, settings_.containment_z_min_m,
             settings_.containment_z_max_m));
@@ -85,8 +85,8 @@ void DemSystem::check_state() const {
           "is so stiff (damped normal or tangential spring at its current overlap, effective "
           "omega = {:.4g} rad/s) that velocity Verlet needs dt < 2/omega = {:.4g} s; the run stops "
           "above {} of that ({:.4g} s) and dt is {:.4g} s. The impacts are harder than the time "
-          "step was chosen for: raise contact.reference_speed_m_s to the fastest impact speed, or "
-          "reduce contact.dt_fraction (or contact.dt_s)",
+          "step was chosen for: raise {{dem.reference_speed_m_s}} to the fastest impact speed, or "
+          "reduce {{dem.dt_fraction}} (or {{dem.dt_s}})",
           t, steps_, gid_[b], omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
     }
   }
@@ -95,9 +95,9 @@ void DemSystem::check_state() const {
     if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction)) {
       throw InstabilityError(fmt::format(
           "overlap beyond the safe fraction: ball {} overlaps a neighbour or wall by {:.3g} of its "
-          "radius at t = {:.6g} s (step {}; limit contact.max_overlap_fraction = {}): the contacts "
+          "radius at t = {:.6g} s (step {}; limit {{dem.max_overlap_fraction}} = {}): the contacts "
           "are too soft for the impact speeds or the time step is too large; raise the stiffness "
-          "(youngs_modulus_Pa, contact.linear_stiffness_N_m) or reduce contact.dt_fraction",
+          "(youngs_modulus_Pa, {{dem.linear_stiffness_N_m}}) or reduce {{dem.dt_fraction}}",
           gid_[b], overlap_ratio_[b], t, steps_, settings_.max_overlap_fraction));
     }
   }

@@ -18,7 +18,7 @@ void DemSystem::rebuild_neighbours() {
     throw InstabilityError(fmt::format(
         "ball {} left the simulation domain at step {} (position {:.4g}, {:.4g}, {:.4g} m): it "
         "escaped through a wall or its motion became unstable; reduce the time step "
-        "(contact.dt_fraction) or check the wall geometry",
+        "({{dem.dt_fraction}}) or check the wall geometry",
         gid_[outside], steps_, p[0], p[1], p[2]));
   }
   const double skin = settings_.skin_m;

@@ -389,8 +389,8 @@ void FeSystem::compute_forces() {
     if (owns_element(e) && !(elem_det_[e] > 0.0)) {
       throw InstabilityError(fmt::format(
           "structure element {} ({}) inverted at t = {:.6g} s (det F = {:.3g}): the structure "
-          "deformed beyond what its mesh can follow; lower structure.dt_fraction, refine the mesh "
-          "(structure.element_size_m) or check the loads and the material",
+          "deformed beyond what its mesh can follow; lower {{fem.dt_fraction}}, refine the mesh "
+          "({{fem.element_size_m}}) or check the loads and the material",
           e, region_text(region(e), lifter(e)), time_s_, elem_det_[e]));
     }
   // Over ranks the other ranks' corner forces on this rank's nodes arrive in their slots: each
@@ -472,7 +472,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
     if (!w.finite)
       throw InstabilityError(fmt::format(
           "structure node {} has a non-finite position or velocity at t = {:.6g} s: the explicit "
-          "integration diverged; lower structure.dt_fraction or check the material and the loads",
+          "integration diverged; lower {{fem.dt_fraction}} or check the material and the loads",
           n, time_s_ + dt_s));
     external_work += w.external_J;
     coupling_work += w.coupling_J;
@@ -550,12 +550,12 @@ double FeSystem::check_deformed_time_step(double dt_s) const {
   if (dt_s > dt_min && local_min > dt_min)
     throw InstabilityError(fmt::format(
         "the structure time step {:.4g} s exceeds the stability limit {:.4g} s of a deformed "
-        "element of another rank at t = {:.6g} s: lower structure.dt_fraction",
+        "element of another rank at t = {:.6g} s: lower {{fem.dt_fraction}}",
         dt_s, dt_min, time_s_));
   if (dt_s > dt_min)
     throw InstabilityError(fmt::format(
         "the structure time step {:.4g} s exceeds the stability limit {:.4g} s of deformed "
-        "element {} ({}) at t = {:.6g} s: lower structure.dt_fraction",
+        "element {} ({}) at t = {:.6g} s: lower {{fem.dt_fraction}}",
         dt_s, dt_min, worst, region_text(region(worst), lifter(worst)), time_s_));
   return dt_min;
 }

@@ -99,13 +99,13 @@ void SphSystem::check_state(double dt_s) const {
         !f.position_m[a].allFinite())
       throw InstabilityError(fmt::format(
           "pulp particle {} has a non-finite state at step {} (position {:.4g}, {:.4g}, "
-          "{:.4g} m): the SPH integration diverged; reduce the time step (pulp.courant)",
+          "{:.4g} m): the SPH integration diverged; reduce the time step ({{sph.courant}})",
           f.id[a], steps_, f.position_m[a][0], f.position_m[a][1], f.position_m[a][2]));
     if (std::abs(rho / rho0 - 1.0) > settings_.max_density_variation)
       throw InstabilityError(fmt::format(
           "pulp particle {} has density {:.6g} kg/m³ at step {} (position {:.4g}, {:.4g}, "
           "{:.4g} m), {:.3g} % from the reference {:.6g}: more than the {:.3g} % a weakly "
-          "compressible fluid allows; raise the speed of sound (pulp.speed_of_sound_m_s) or "
+          "compressible fluid allows; raise the speed of sound ({{sph.speed_of_sound_m_s}}) or "
           "reduce the time step",
           f.id[a], rho, steps_, f.position_m[a][0], f.position_m[a][1], f.position_m[a][2],
           100.0 * (rho / rho0 - 1.0), rho0, 100.0 * settings_.max_density_variation));
@@ -122,15 +122,15 @@ void SphSystem::check_state(double dt_s) const {
   if (dt_s > tol * acoustic)
     throw InstabilityError(fmt::format(
         "SPH time step {:.4g} s exceeds {} times the acoustic limit {:.4g} s at step {} (flow "
-        "speed {:.4g} m/s against the speed of sound {:.4g} m/s); raise pulp.speed_of_sound_m_s "
-        "or lower pulp.courant",
+        "speed {:.4g} m/s against the speed of sound {:.4g} m/s); raise {{sph.speed_of_sound_m_s}} "
+        "or lower {{sph.courant}}",
         dt_s, tol, acoustic, steps_, std::sqrt(v2max), settings_.eos.c0_m_s));
   if (a2max > 0.0) {
     const double force = settings_.force_coefficient * std::sqrt(h / std::sqrt(a2max));
     if (dt_s > tol * force)
       throw InstabilityError(fmt::format(
           "SPH time step {:.4g} s exceeds {} times the force limit {:.4g} s at step {} (particle "
-          "acceleration {:.4g} m/s²): the flow is too violent for the step; lower pulp.courant",
+          "acceleration {:.4g} m/s²): the flow is too violent for the step; lower {{sph.courant}}",
           dt_s, tol, force, steps_, std::sqrt(a2max)));
   }
 }

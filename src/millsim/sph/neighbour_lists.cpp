@@ -35,7 +35,7 @@ void SphSystem::rebuild_neighbours() {
     throw InstabilityError(fmt::format(
         "{} particle {} left the SPH domain at step {} (position {:.4g}, {:.4g}, {:.4g} m): "
         "it passed through a wall or the flow became unstable; reduce the time step "
-        "(pulp.courant) or refine the spacing (pulp.dp_m)",
+        "({{sph.courant}}) or refine the spacing ({{sph.dp_m}})",
         is_fluid ? "pulp" : "boundary",
         is_fluid ? fluid_.id[outside] : outside - static_cast<Index>(fluid_.size()), steps_, p[0],
         p[1], p[2]));

@@ -5,9 +5,20 @@
 #include <algorithm>
 
 #include "millsim/core/error.hpp"
+#include "millsim/core/parameter_refs.hpp"
 #include "millsim/verification/cases.hpp"
 
 namespace millsim::verification {
+
+namespace {
+
+// The key of a verification scenario that sets a parameter an error message names: the
+// spacing (verification.refine divides it). The others are shown in the module's terms.
+std::string verification_key_of(const ParameterRef& p) {
+  return p.system == "sph" && p.name == "dp_m" ? "verification.refine" : "";
+}
+
+}  // namespace
 
 // An explicit list, one line per case: self-registration from each case's file would need those
 // object files kept by the linker, which drops unreferenced members of a static library.
@@ -62,7 +73,11 @@ Report run(const config::Config& cfg) {
   const std::string& name = cfg.string(kKey);
   const Case* c = find_case(name);
   if (!c) throw InputError(kKey, "\"" + name + "\"", allowed_cases_text());
-  return c->run(cfg);
+  try {
+    return c->run(cfg);
+  } catch (const Error& e) {
+    rethrow_resolved(e, verification_key_of);
+  }
 }
 
 }  // namespace millsim::verification

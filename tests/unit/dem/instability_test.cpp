@@ -64,7 +64,7 @@ TEST(Instability, ANonFiniteVelocityIsNamedBeforeItSpreads) {
   EXPECT_NE(msg.find("non-finite"), std::string::npos) << msg;
   EXPECT_NE(msg.find("ball 1 "), std::string::npos) << msg;
   EXPECT_NE(msg.find("t = 2e-06 s"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("contact.dt_fraction"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("{dem.dt_fraction}"), std::string::npos) << msg;
 }
 
 TEST(Instability, AnInfiniteAngularVelocityIsNamed) {
@@ -104,7 +104,7 @@ TEST(Instability, AStepTooLongForTheContactStiffnessIsRefused) {
       EXPECT_EQ(msg, "(no failure)");
     } else {
       EXPECT_NE(msg.find("time step beyond the stability limit"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("contact.reference_speed_m_s"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("{dem.reference_speed_m_s}"), std::string::npos) << msg;
     }
   }
 }

@@ -27,7 +27,7 @@ TEST(FeSystem, CrushedElementStopsWithADiagnosis) {
   } catch (const InstabilityError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("inverted"), std::string::npos) << what;
-    EXPECT_NE(what.find("structure.dt_fraction"), std::string::npos) << what;
+    EXPECT_NE(what.find("{fem.dt_fraction}"), std::string::npos) << what;
   }
 }
 
