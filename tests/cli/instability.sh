@@ -34,6 +34,9 @@ check_instability() {  # name, exit code, message fragments... (the run wrote $t
   for f in "${fragments[@]}"; do
     grep -qF -- "$f" "$tmp/$name.err" || fail "$name: message lacks '$f': $(cat "$tmp/$name.err")"
   done
+  # The modules name parameters in their own terms ({dem.dt_fraction}): the run names scenario keys.
+  ! grep -qE '\{(dem|sph|fem)\.' "$tmp/$name.err" ||
+    fail "$name: names a module's parameter, not its scenario key: $(cat "$tmp/$name.err")"
   [[ ! -e "$tmp/$name/summary.json" ]] || fail "$name: a summary.json was written"
   echo "$name: $(cut -c1-150 "$tmp/$name.err")"
 }
