@@ -14,8 +14,12 @@ struct Material {
   double shear_modulus_Pa() const { return youngs_modulus_Pa / (2.0 * (1.0 + poisson_ratio)); }
 };
 
-enum class NormalLaw { hertz, linear };
+// The laws of the three slots of a pair contact (registered by name in contact_law_registry.hpp).
+enum class NormalLaw { hertz, linear, tsuji };
+enum class TangentialLaw { mindlin };
 enum class RollingLaw { none, epsd };
+// The elastic normal force a normal law evaluates per contact: F = (4/3) E* √R* δ^(3/2) or k δ.
+enum class NormalSpring { hertz, linear };
 
 // Effective elastic constants of two bodies in contact (Johnson 1985, Contact Mechanics, §4 and
 // §7).

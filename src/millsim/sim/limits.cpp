@@ -30,14 +30,6 @@ constexpr double kBallCellRadii = 2.1;
 constexpr double kDomainMarginFraction = 0.05;
 constexpr double kBytesPerCell = sizeof(Index);
 
-// ω t_c of a Hertz contact at its peak overlap: with the tangent stiffness 2E*√(R*δ_max),
-// δ_max = (15 m* v² / (16 E* √R*))^(2/5) and t_c = 2.868 (m*²/(R* E*² v))^(1/5) (Johnson 1985,
-// eq. 11.24), every dependence on m*, R*, E* and v cancels.
-const double kHertzPeakOmegaTimesContactTime = 2.868 * std::sqrt(2.0) * std::pow(15.0 / 16.0, 0.1);
-// A solid sphere's contact point moves under a tangential force as a mass (2/7) m* (translation
-// plus rotation with I = (2/5) m R²).
-constexpr double kTangentialMassRatio = 2.0 / 7.0;
-
 std::string num(double v) {
   return fmt::format("{:.4g}", v);
 }
@@ -118,15 +110,6 @@ double cgroup_limit_bytes(const char* path) {
   } catch (const std::exception&) {
     return std::numeric_limits<double>::infinity();
   }
-}
-
-// Stability limit ω Δt < 2(√(1+ζ²) − ζ) of one spring-dashpot mode x'' + 2ζω x' + ω² x = 0 under
-// velocity Verlet with the damping taken at the half-step velocity (docs/theory.md §4): the
-// amplification matrix of (x, v_{n+1/2}) has determinant 1 − 2ζωΔt and trace 2 − (ωΔt)² −
-// 2ζωΔt, and the Jury conditions give the bound, which is the central-difference limit with
-// damping (Belytschko, Liu & Moran 2000, Nonlinear Finite Elements, §6.2). ζ = 0 gives 2/ω.
-double stable_omega_dt(double zeta) {
-  return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 
 // Refuses a step longer than a torque sampling interval (naming interval_key) or one that gives
@@ -234,28 +217,7 @@ void check_run_size(const Scenario& s, double available_bytes) {
 }
 
 double stable_dt_fraction(const dem::PairLaw& law) {
-  const double omega_tc =
-      law.normal == dem::NormalLaw::hertz ? kHertzPeakOmegaTimesContactTime : kPi;
-  // Normal spring: F_d = α √(m* k_n) δ̇, i.e. ζ = α / 2.
-  const double alpha = law.damping_alpha;
-  double fraction = stable_omega_dt(0.5 * alpha) / omega_tc;
-  // Tangential spring (no slip): k_t = r k_n (Mindlin: r = 4G*/E* for Hertz, 2(1−ν)/(2−ν) for
-  // the linear law) on the mass (2/7) m*, damped by α √(m* k_t).
-  const double r = law.normal == dem::NormalLaw::hertz
-                       ? 4.0 * law.elastic.G_star_Pa / law.elastic.E_star_Pa
-                       : law.linear_tangential_ratio;
-  const double tangential_omega = std::sqrt(r / kTangentialMassRatio);
-  const double zeta_t =
-      law.tangential_damping ? 0.5 * alpha / std::sqrt(kTangentialMassRatio) : 0.0;
-  fraction = std::min(fraction, stable_omega_dt(zeta_t) / (omega_tc * tangential_omega));
-  // Rolling spring (EPSD, Ai et al. 2011 eq. 16): k_r = 2.25 μ_r² R*² k_n on the inertia
-  // 1.4 m* R*², damped at the ratio η_r of its critical value.
-  if (law.rolling == dem::RollingLaw::epsd && law.props.rolling_friction > 0.0) {
-    const double rolling_omega = std::sqrt(2.25 / 1.4) * law.props.rolling_friction;
-    fraction =
-        std::min(fraction, stable_omega_dt(law.props.rolling_damping) / (omega_tc * rolling_omega));
-  }
-  return fraction;
+  return dem::stable_dt_fraction(law);
 }
 
 namespace {
@@ -290,8 +252,8 @@ dem::PairLaw pair_law(const Scenario& s, const dem::Material& partner,
 }  // namespace
 
 double max_dt_fraction(const Scenario& s) {
-  const double bb = stable_dt_fraction(pair_law(s, s.ball_material, s.ball_ball));
-  const double bw = stable_dt_fraction(pair_law(s, s.liner_material, s.ball_liner));
+  const double bb = dem::stable_dt_fraction(pair_law(s, s.ball_material, s.ball_ball));
+  const double bw = dem::stable_dt_fraction(pair_law(s, s.liner_material, s.ball_liner));
   const double cap = config::scenario_schema().find("contact.dt_fraction")->max;
   return std::min(cap, kStabilitySafety * std::min(bb, bw));
 }

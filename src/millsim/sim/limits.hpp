@@ -47,7 +47,7 @@ void check_run_size(const Scenario& s, double available_bytes = available_memory
 double max_dt_fraction(const Scenario& s);
 
 // The same for one pair law, without the safety factor and the 5-step cap: the smallest of the
-// stability limits of its normal, tangential and rolling springs.
+// stability limits of its normal, tangential and rolling springs (dem::stable_dt_fraction).
 double stable_dt_fraction(const dem::PairLaw& law);
 
 // Throws InputError when contact.dt_fraction exceeds max_dt_fraction(s), or when an explicit
