@@ -1,7 +1,10 @@
 #include "millsim/fem/material.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <stdexcept>
+
+#include "millsim/core/error.hpp"
 
 namespace millsim::fem {
 
@@ -128,31 +131,70 @@ Mat3 green_lagrange_strain(const Mat3& F) {
   return 0.5 * (F.transpose() * F - Mat3::Identity());
 }
 
-std::string_view model_name(MaterialModel model) {
-  switch (model) {
-    case MaterialModel::saint_venant_kirchhoff:
-      return "saint_venant_kirchhoff";
-    case MaterialModel::neo_hookean:
-      return "neo_hookean";
-    case MaterialModel::blatz_ko:
-      return "blatz_ko";
-    case MaterialModel::mooney_rivlin:
-      return "mooney_rivlin";
-  }
-  return "?";
+namespace {
+
+void check_mooney_rivlin(const Material& m, const std::string& section) {
+  if (m.c10_Pa + m.c01_Pa <= 0.0)
+    throw InputError(section + ".c10_Pa", fmt::format("{:g}", m.c10_Pa),
+                     "C10 + C01 > 0 (the initial shear modulus is 2 (C10 + C01))");
+  if (m.lame_lambda() <= -2.0 / 3.0 * m.shear_modulus())
+    throw InputError(section + ".bulk_modulus_Pa", fmt::format("{:g}", m.bulk_modulus_Pa),
+                     "a positive bulk modulus");
 }
 
-const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names = {"saint_venant_kirchhoff", "neo_hookean",
-                                                 "blatz_ko", "mooney_rivlin"};
+}  // namespace
+
+const std::vector<MaterialModelSpec>& material_models() {
+  static const std::vector<MaterialModelSpec> all = {
+      {MaterialModel::saint_venant_kirchhoff, "saint_venant_kirchhoff", "E, ν; steel", nullptr},
+      {MaterialModel::neo_hookean, "neo_hookean", "E, ν; steel at large strain", nullptr},
+      {MaterialModel::blatz_ko, "blatz_ko", "shear modulus; foam rubber, ν = 0.25 implied",
+       nullptr},
+      {MaterialModel::mooney_rivlin, "mooney_rivlin", "C10, C01, bulk modulus; rubber",
+       check_mooney_rivlin},
+  };
+  return all;
+}
+
+namespace {
+
+const MaterialModelSpec& spec_of(MaterialModel model) {
+  for (const MaterialModelSpec& s : material_models())
+    if (s.id == model) return s;
+  throw Error("FE material registry: a model without a registry entry");
+}
+
+}  // namespace
+
+std::string_view model_name(MaterialModel model) {
+  return spec_of(model).name;
+}
+
+std::vector<std::string> model_names() {
+  std::vector<std::string> names;
+  for (const MaterialModelSpec& s : material_models()) names.emplace_back(s.name);
   return names;
 }
 
-MaterialModel model_from_name(std::string_view name) {
-  for (MaterialModel m : {MaterialModel::saint_venant_kirchhoff, MaterialModel::neo_hookean,
-                          MaterialModel::blatz_ko, MaterialModel::mooney_rivlin})
-    if (model_name(m) == name) return m;
-  throw std::invalid_argument("unknown material model " + std::string(name));
+std::string model_docs() {
+  std::string text;
+  for (const MaterialModelSpec& s : material_models())
+    text += fmt::format("{}`{}` ({})", text.empty() ? "" : "; ", s.name, s.description);
+  return text;
+}
+
+MaterialModel model_from_name(std::string_view name, const std::string& key) {
+  for (const MaterialModelSpec& s : material_models())
+    if (name == s.name) return s.id;
+  std::string allowed;
+  for (const MaterialModelSpec& s : material_models())
+    allowed += fmt::format("{}\"{}\"", allowed.empty() ? "one of " : ", ", s.name);
+  throw InputError(key, std::string(name), allowed);
+}
+
+void check_material(const Material& material, const std::string& section) {
+  const MaterialModelSpec& s = spec_of(material.model);
+  if (s.check) s.check(material, section);
 }
 
 }  // namespace millsim::fem

@@ -62,10 +62,26 @@ double von_mises(const Mat3& stress);
 // Green–Lagrange strain E = (F^T F - I) / 2.
 Mat3 green_lagrange_strain(const Mat3& F);
 
-// Model names as the scenario spells them ("saint_venant_kirchhoff", "neo_hookean", "blatz_ko",
-// "mooney_rivlin").
+// The material models by name, in registration order (the scenario schema's choices): the name
+// as the scenario spells it, what the model is for and which parameters it reads, and the checks
+// of those parameters beyond the schema's ranges. A new model is an enumerator, its cases in the
+// switches of material.cpp and its entry in the table there.
+struct MaterialModelSpec {
+  MaterialModel id;
+  const char* name;
+  const char* description;  // parameters and use, for the input reference
+  // InputError naming `section`.<key> for parameters the model cannot use (may be null).
+  void (*check)(const Material& material, const std::string& section);
+};
+const std::vector<MaterialModelSpec>& material_models();
+
 std::string_view model_name(MaterialModel model);
-const std::vector<std::string>& model_names();
-MaterialModel model_from_name(std::string_view name);  // throws std::invalid_argument
+std::vector<std::string> model_names();
+// "`a` (description); `b` (description)" for the input reference.
+std::string model_docs();
+// InputError naming `key`, the value and the registered names.
+MaterialModel model_from_name(std::string_view name, const std::string& key);
+// The model's own checks of a material read from the scenario section `section`.
+void check_material(const Material& material, const std::string& section);
 
 }  // namespace millsim::fem

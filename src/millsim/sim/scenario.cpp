@@ -34,7 +34,7 @@ dem::PairProperties pair(const config::Config& c, const std::string& section) {
 
 fem::Material fe_material(const config::Config& c, const std::string& section) {
   fem::Material m;
-  m.model = fem::model_from_name(c.string(section + ".model"));
+  m.model = fem::model_from_name(c.string(section + ".model"), section + ".model");
   m.density_kg_m3 = c.real(section + ".density_kg_m3");
   m.youngs_modulus_Pa = c.real(section + ".youngs_modulus_Pa");
   m.poisson_ratio = c.real(section + ".poisson_ratio");
@@ -42,20 +42,15 @@ fem::Material fe_material(const config::Config& c, const std::string& section) {
   m.c10_Pa = c.real(section + ".c10_Pa");
   m.c01_Pa = c.real(section + ".c01_Pa");
   m.bulk_modulus_Pa = c.real(section + ".bulk_modulus_Pa");
-  if (m.model == fem::MaterialModel::mooney_rivlin && m.c10_Pa + m.c01_Pa <= 0.0)
-    throw InputError(section + ".c10_Pa", fmt::format("{:g}", m.c10_Pa),
-                     "C10 + C01 > 0 (the initial shear modulus is 2 (C10 + C01))");
-  if (m.model == fem::MaterialModel::mooney_rivlin &&
-      m.lame_lambda() <= -2.0 / 3.0 * m.shear_modulus())
-    throw InputError(section + ".bulk_modulus_Pa", fmt::format("{:g}", m.bulk_modulus_Pa),
-                     "a positive bulk modulus");
+  fem::check_material(m, section);
   return m;
 }
 
 std::vector<Vec3> point_list(const config::Config& c, const std::string& key) {
   const std::vector<double> p = c.reals(key);
   if (p.size() % 3 != 0)
-    throw InputError(key, c.text_of(key), "a flat list of x, y, z triples (length a multiple of 3)");
+    throw InputError(key, c.text_of(key),
+                     "a flat list of x, y, z triples (length a multiple of 3)");
   std::vector<Vec3> out;
   for (std::size_t i = 0; i + 2 < p.size(); i += 3) out.emplace_back(p[i], p[i + 1], p[i + 2]);
   return out;
