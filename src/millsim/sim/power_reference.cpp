@@ -30,26 +30,6 @@ std::optional<analysis::MillPowerInput> mill_power_input(const Scenario& s, cons
   return in;
 }
 
-PowerReference power_reference(const analysis::MillPowerInput& in) {
-  PowerReference ref;
-  try {
-    ref.morrell = analysis::morrell_c_model(in);
-  } catch (const InputError& e) {
-    ref.notes.push_back(std::string("Morrell C-model: ") + e.what());
-  }
-  try {
-    ref.hogg_fuerstenau = analysis::hogg_fuerstenau(in);
-  } catch (const InputError& e) {
-    ref.notes.push_back(std::string("Hogg & Fuerstenau: ") + e.what());
-  }
-  try {
-    ref.bond_rowland = analysis::bond_rowland(in);
-  } catch (const InputError& e) {
-    ref.notes.push_back(std::string("Bond/Rowland: ") + e.what());
-  }
-  return ref;
-}
-
 namespace {
 
 // A model's figure, or null where the model had none.
@@ -58,20 +38,68 @@ nlohmann::json figure(const std::optional<Result>& r, Field field) {
   return r ? nlohmann::json((*r).*field) : nlohmann::json();
 }
 
+using analysis::BondRowlandResult;
+using analysis::HoggFuerstenauResult;
+using analysis::MorrellResult;
+
+const PowerModelSpec kMorrell{
+    "morrell",
+    "Morrell C-model",
+    [](const analysis::MillPowerInput& in, PowerReference& ref) {
+      ref.morrell = analysis::morrell_c_model(in);
+    },
+    [](nlohmann::json& j, const PowerReference& ref, const std::string& prefix) {
+      j[prefix + "_W"] = figure(ref.morrell, &MorrellResult::net_W);
+      j[prefix + "_charge_motion_W"] = figure(ref.morrell, &MorrellResult::charge_motion_W);
+      j[prefix + "_toe_deg"] = figure(ref.morrell, &MorrellResult::toe_deg);
+      j[prefix + "_shoulder_deg"] = figure(ref.morrell, &MorrellResult::shoulder_deg);
+    },
+};
+
+const PowerModelSpec kHoggFuerstenau{
+    "hogg_fuerstenau",
+    "Hogg & Fuerstenau",
+    [](const analysis::MillPowerInput& in, PowerReference& ref) {
+      ref.hogg_fuerstenau = analysis::hogg_fuerstenau(in);
+    },
+    [](nlohmann::json& j, const PowerReference& ref, const std::string& prefix) {
+      j[prefix + "_W"] = figure(ref.hogg_fuerstenau, &HoggFuerstenauResult::net_W);
+    },
+};
+
+const PowerModelSpec kBondRowland{
+    "bond_rowland",
+    "Bond/Rowland",
+    [](const analysis::MillPowerInput& in, PowerReference& ref) {
+      ref.bond_rowland = analysis::bond_rowland(in);
+    },
+    [](nlohmann::json& j, const PowerReference& ref, const std::string& prefix) {
+      j[prefix + "_W"] = figure(ref.bond_rowland, &BondRowlandResult::net_W);
+    },
+};
+
 }  // namespace
 
+const std::vector<PowerModelSpec>& power_models() {
+  static const std::vector<PowerModelSpec> all = {kMorrell, kHoggFuerstenau, kBondRowland};
+  return all;
+}
+
+PowerReference power_reference(const analysis::MillPowerInput& in) {
+  PowerReference ref;
+  for (const PowerModelSpec& model : power_models()) {
+    try {
+      model.compute(in, ref);
+    } catch (const InputError& e) {
+      ref.notes.push_back(std::string(model.label) + ": " + e.what());
+    }
+  }
+  return ref;
+}
+
 void put_power_reference(nlohmann::json& summary, const PowerReference& ref) {
-  using analysis::BondRowlandResult;
-  using analysis::HoggFuerstenauResult;
-  using analysis::MorrellResult;
-  summary["power_model_morrell_W"] = figure(ref.morrell, &MorrellResult::net_W);
-  summary["power_model_morrell_charge_motion_W"] =
-      figure(ref.morrell, &MorrellResult::charge_motion_W);
-  summary["power_model_morrell_toe_deg"] = figure(ref.morrell, &MorrellResult::toe_deg);
-  summary["power_model_morrell_shoulder_deg"] = figure(ref.morrell, &MorrellResult::shoulder_deg);
-  summary["power_model_hogg_fuerstenau_W"] =
-      figure(ref.hogg_fuerstenau, &HoggFuerstenauResult::net_W);
-  summary["power_model_bond_rowland_W"] = figure(ref.bond_rowland, &BondRowlandResult::net_W);
+  for (const PowerModelSpec& model : power_models())
+    model.put(summary, ref, std::string("power_model_") + model.name);
 }
 
 }  // namespace millsim::sim

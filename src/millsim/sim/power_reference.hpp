@@ -31,12 +31,25 @@ struct PowerReference {
   std::vector<std::string> notes;
 };
 
+// A mill power model by name: its label in notes and `millsim info`, its figures from an input
+// (InputError when the input is out of its range) and its summary keys, which all start with
+// power_model_<name> (its net power is power_model_<name>_W).
+struct PowerModelSpec {
+  const char* name;
+  const char* label;
+  void (*compute)(const analysis::MillPowerInput& in, PowerReference& ref);
+  void (*put)(nlohmann::json& summary, const PowerReference& ref, const std::string& prefix);
+};
+
+// The registered models: morrell, hogg_fuerstenau, bond_rowland.
+const std::vector<PowerModelSpec>& power_models();
+
 PowerReference power_reference(const analysis::MillPowerInput& in);
 
-// Writes power_model_morrell_W (k·P_t, the net power Morrell's C-model predicts),
-// power_model_morrell_charge_motion_W (P_t), power_model_morrell_toe_deg / _shoulder_deg,
-// power_model_hogg_fuerstenau_W and power_model_bond_rowland_W into a summary; null where a
-// model has no figure.
+// Writes every registered model's keys into a summary: power_model_morrell_W (k·P_t, the net
+// power Morrell's C-model predicts), power_model_morrell_charge_motion_W (P_t),
+// power_model_morrell_toe_deg / _shoulder_deg, power_model_hogg_fuerstenau_W and
+// power_model_bond_rowland_W; null where a model has no figure.
 void put_power_reference(nlohmann::json& summary, const PowerReference& ref);
 
 }  // namespace millsim::sim
