@@ -2,6 +2,8 @@
 #include <limits>
 
 #include "millsim/config/schema.hpp"
+#include "millsim/dem/contact_law_registry.hpp"
+#include "millsim/fem/material.hpp"
 
 namespace millsim::config {
 
@@ -263,12 +265,8 @@ Schema build() {
     const std::string sec = std::string("structure.") + part;
     const std::string what =
         std::string("the ") + (part == std::string("lining") ? "lining" : "lifters");
-    s.add(text(sec + ".model", "\"saint_venant_kirchhoff\"",
-               {"saint_venant_kirchhoff", "neo_hookean", "blatz_ko", "mooney_rivlin"},
-               "Material law of " + what +
-                   ": `saint_venant_kirchhoff` or `neo_hookean` (E, ν; steel), `blatz_ko` "
-                   "(shear modulus; foam rubber, ν = 0.25 implied), `mooney_rivlin` (C10, C01, "
-                   "bulk modulus; rubber)."));
+    s.add(text(sec + ".model", "\"saint_venant_kirchhoff\"", fem::model_names(),
+               "Material law of " + what + ": " + fem::model_docs() + "."));
     s.add(real(sec + ".density_kg_m3", "7800", "kg/m³", 1.0, 1e5, "Density of " + what + "."));
     s.add(real(sec + ".youngs_modulus_Pa", "200e9", "Pa", 1e4, 1e13,
                "Young's modulus of " + what + " (`saint_venant_kirchhoff`, `neo_hookean`)."));
@@ -388,12 +386,10 @@ Schema build() {
              false));
 
   // [contact]
-  s.add(
-      text("contact.normal_law", "\"hertz\"", {"hertz", "linear"},
-           "Normal contact law: Hertz, or a linear spring; both with viscous damping set from the "
-           "restitution."));
-  s.add(text("contact.rolling_law", "\"epsd\"", {"epsd", "none"},
-             "Rolling resistance law: elastic-plastic spring-dashpot (Ai et al. 2011) or none."));
+  s.add(text("contact.normal_law", "\"hertz\"", dem::normal_law_names(),
+             "Normal contact law: " + dem::normal_law_docs() + " (docs/theory.md sec. 1)."));
+  s.add(text("contact.rolling_law", "\"epsd\"", dem::rolling_law_names(),
+             "Rolling resistance law: " + dem::rolling_law_docs() + "."));
   s.add(boolean("contact.tangential_damping", "true",
                 "Viscous damping of the tangential spring with the normal damping coefficient."));
   s.add(positive("contact.linear_stiffness_N_m", "", "N/m", 1e15,
