@@ -25,7 +25,8 @@ constexpr double kApproachSteps = 5.0;
 // The fit is within 0.2 % of the exact restitution of the unclipped collision over 0.3..0.95
 // (tests/unit/dem/contact_law_registry_test.cpp); velocity Verlet with the damping at the
 // half-step velocity adds a first-order error of at most ~0.5 % at t_c/200 (dem_restitution_test:
-// -0.57 % at e = 0.1, less at higher e). 1 % covers both.
+// -0.57 % at e = 0.1, less at higher e). 1 % covers both (measured: -0.19 % at e = 0.3, +0.12 % at
+// 0.95, the same to 1e-5 at both speeds).
 constexpr double kTolerance = 0.01;
 
 Material steel() {
@@ -56,8 +57,8 @@ double wall_restitution(const PairLaw& law, double speed_m_s) {
   const double mass = sphere_mass_kg(m, kRadius_m);
   const double dt = contact_time_s(law, kRadius_m, mass, speed_m_s) / kStepsPerContact;
   Balls balls;
-  balls.add(Vec3(0.0, kRadius_m + speed_m_s * kApproachSteps * dt, 0.0), kRadius_m,
-            m.density_kg_m3, Vec3(0.0, -speed_m_s, 0.0));
+  balls.add(Vec3(0.0, kRadius_m + speed_m_s * kApproachSteps * dt, 0.0), kRadius_m, m.density_kg_m3,
+            Vec3(0.0, -speed_m_s, 0.0));
   DemSystem system(balls, law, law, {floor_plane(0.05)}, settings_without_gravity(dt, 0.1));
   system.set_wall_motion(0.0, 0.0);
   system.initialise();

@@ -112,8 +112,8 @@ TEST(TsujiNormalLaw, NormalForceTurnsAttractiveAtTheEndOfAContact) {
   const PairLaw hertz = make_pair_law(NormalLaw::hertz, RollingLaw::none, steel(), steel(),
                                       PairProperties{0.3, 0.3, 0.0, 0.0});
   // A small overlap separating fast: the damping outweighs the spring.
-  const ContactKinematics kin{millsim::Vec3(1.0, 0.0, 0.0), 1e-9, millsim::Vec3(1.0, 0.0, 0.0),
-                              millsim::Vec3::Zero(), 0.005, 0.016};
+  const ContactKinematics kin{millsim::Vec3(1.0, 0.0, 0.0), 1e-9,  millsim::Vec3(1.0, 0.0, 0.0),
+                              millsim::Vec3::Zero(),        0.005, 0.016};
   ContactHistory h1, h2;
   const ContactResult r = evaluate_contact(law, kin, h1, 1e-7);
   EXPECT_LT(r.normal_force_N, 0.0);

@@ -31,8 +31,7 @@ TEST(PowerModelRegistry, EveryModelWritesItsNetPowerUnderItsName) {
     EXPECT_TRUE(j.at(key).is_number()) << key;
   }
   EXPECT_DOUBLE_EQ(j.at("power_model_morrell_W").get<double>(), ref.morrell->net_W);
-  EXPECT_DOUBLE_EQ(j.at("power_model_hogg_fuerstenau_W").get<double>(),
-                   ref.hogg_fuerstenau->net_W);
+  EXPECT_DOUBLE_EQ(j.at("power_model_hogg_fuerstenau_W").get<double>(), ref.hogg_fuerstenau->net_W);
   EXPECT_DOUBLE_EQ(j.at("power_model_bond_rowland_W").get<double>(), ref.bond_rowland->net_W);
   EXPECT_EQ(j.size(), 6u);  // the four Morrell keys and one for each of the other two
 }
