@@ -32,7 +32,7 @@ Reads (every number and figure of the page comes from these files, nothing is ty
                  samples), the profiles are plotted.
 Writes --out (default docs/validation.md) and PNG figures in validation/ beside it.
 
-The acceptance of issue 7, evaluated on the dry-speed study (12 mm bars) and on dry-speed-6mm
+The dry speed acceptance, evaluated on the dry-speed study (12 mm bars) and on dry-speed-6mm
 (6 mm bars; the SALA lifters are not published), each on its own: every completed case with
 0.5 <= phi <= 0.9 within +-15 % of Morrell's net power (power_model_morrell_W), the cases covering
 phi = 0.5 and 0.9; and the trend: the simulated power rises over 50-70 % (least-squares slope > 0)
@@ -72,7 +72,7 @@ SUITE_SYSTEMS = [
 ]
 STUDIES = ["dry-speed", "dry-speed-6mm", "dry-lifter-height", "dry-filling", "wet-vs-dry",
            "pulp-viscosity", "pulp-density"]
-MORRELL_BAND = 0.15  # issue 7: within +-15 % of Morrell's C-model net power
+MORRELL_BAND = 0.15  # the dry speed acceptance: within +-15 % of Morrell's C-model net power
 
 
 def system_of_suite(suite):
@@ -334,7 +334,7 @@ FALL_LIMIT = 0.25
 
 
 def speed_acceptance(phi, power, morrell):
-    """Issue 7's acceptance on the dry speed sweep: (verdict, lines, per-case rows)."""
+    """The dry speed acceptance on a speed sweep: (verdict, lines, per-case rows)."""
     lines, cases = [], []
     pts = [(f, p, m) for f, p, m in zip(phi, power, morrell)
            if f is not None and p is not None and in_window(f, 0.5, 0.9)]
@@ -721,12 +721,12 @@ def studies_section(page, studies_dirs, outcomes):
     figdir = page.figdir
     studies = {n: read_study(studies_dirs, n) for n in STUDIES}
 
-    # Dry power against speed: the acceptance, on the 12 mm bars of cases/sala/dry.toml and on
-    # 6 mm bars (the SALA mill's lifter profile is not published: both are assumptions).
+    # Dry power against speed: the dry speed acceptance, on the 12 mm bars of cases/sala/dry.toml
+    # and on 6 mm bars (the SALA mill's lifter profile is not published: both are assumptions).
     for name, what, fig in [
             ("dry-speed", "Dry SALA mill (12 × 12 mm lifter bars, `cases/sala/dry.toml`), net "
-             "power against speed, 50–90 % of critical. Acceptance (issue 7): within ±15 % of "
-             "Morrell's C-model net power across 50–90 % and its trend (rise, then flattening "
+             "power against speed, 50–90 % of critical. The dry speed acceptance: within ±15 % "
+             "of Morrell's C-model net power across 50–90 % and its trend (rise, then flattening "
              "near 80–90 %).", "dry_speed_power.png"),
             ("dry-speed-6mm", "The same sweep on lifter bars 6 mm high (12 mm wide). The "
              "laboratory mill's lifter profile is not published; Morrell's model has no lifter "
@@ -924,17 +924,18 @@ Known limits, from the project's own documents:
   detector can place, and it now reports none (`shoulder_angle_deg` null, `charge_shape_valid`
   false). The cached dry-filling run at J = 0.20 predates that and carries an angle past +180°
   (−174°; its table here leaves the angles out); the torque and power are unaffected.
-- **The lifter profile is an assumption.** The SALA mill's lifters are not published; the speed
-  acceptance is judged on two assumed heights (dry-speed: 12 × 12 mm bars, dry-speed-6mm: 6 mm
-  high), and its verdict differs between them: tall bars throw the charge over at high speed,
+- **The lifter profile is an assumption.** The SALA mill's lifters are not published; the dry
+  speed acceptance is judged on two assumed heights (dry-speed: 12 × 12 mm bars, dry-speed-6mm:
+  6 mm high), and its verdict differs between them: tall bars throw the charge over at high speed,
   where Morrell's model, which has no lifter term, keeps the power rising. Which verdict holds for
   the laboratory mill depends on its lifters; the torque measured at 100 Hz would tell.
 - **Power models are calibrations.** Morrell's k = 1.26 lumps what his continuum picture leaves
   out; its uncalibrated charge-motion power P_t and the net power k·P_t differ by 26 %, more than
-  the ±15 % band of the speed acceptance (docs/theory.md §16.5).
+  the ±15 % band of the dry speed acceptance (docs/theory.md §16.5).
 - **Statistics of short runs.** The mean torque of a mill slice over one revolution carries a
   statistical error of a few per cent; the FE-lining test therefore gates on three standard
-  errors, and the 2 % agreement of the issue is shown on the full mill (docs/theory.md §12).
+  errors, and the 2 % agreement asked of the DEM–FEM coupling is shown on the full mill
+  (docs/theory.md §12).
 - **Coarse SPH in CI.** The SPH verification tests run at coarse resolution in CI;
   `bash scripts/sph_verification_fine.sh` reruns them finer with the same gates, and the settling
   sphere against ten Cate et al.'s measurement (`bash scripts/validate_settling_sphere.sh`) is too

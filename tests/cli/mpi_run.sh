@@ -39,7 +39,8 @@ assert b["completed"] is True
 assert sum(b["rank_balls"]) == b["balls"] == a["balls"] == 228, (b["rank_balls"], b["balls"])
 assert min(b["rank_balls"]) > 0, b["rank_balls"]
 rel = lambda x, y: abs(x - y) / max(abs(y), 1e-30)
-# Round-off of sums over balls in another order, nothing more (the issue asks for 1 %).
+# Round-off of sums over balls in another order, nothing more (the two runs are asked to agree
+# within 1 %).
 for k in ["torque_mean_Nm", "power_net_W", "torque_std_Nm"]:
     assert rel(b[k], a[k]) < 1e-9, (k, a[k], b[k])
 assert abs(b["energy_balance_error"] - a["energy_balance_error"]) < 1e-9

@@ -34,7 +34,7 @@ const std::string kPublishedSource = "Chung & Ooi (2011), Granular Matter 13:643
 // Hertz theory is the exact solution of the contact law integrated here; what separates the run
 // from it is the time step (t_c/200: velocity-Verlet error O((dt/t_c)^2) ~ 1e-4 on F_max and t_c)
 // and sampling the peak at step ends (relative error ~ (π dt / t_c)^2 ~ 1e-4). The required 2 %
-// (the acceptance band of the issue) is thus a loose bound; measured errors are ~1e-4.
+// (the acceptance band of the DEM verification) is thus a loose bound; measured errors are ~1e-4.
 constexpr double kHertzTolerance = 0.02;
 // Chung & Ooi and benchmarks.md quote F_max and t_c to three or four digits.
 constexpr double kPublishedRounding = 0.005;

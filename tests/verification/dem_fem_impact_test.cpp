@@ -1,6 +1,6 @@
-// Balls on an FE structure (issue 5): a steel ball dropped on a thick FE steel block against Hertz
-// theory, momentum conservation of ball plus block, multi-rate against lock-step stepping, and a
-// ball resting on a supported FE plate whose static reaction is its weight.
+// Balls on an FE structure (DEM–FEM coupling): a steel ball dropped on a thick FE steel block
+// against Hertz theory, momentum conservation of ball plus block, multi-rate against lock-step
+// stepping, and a ball resting on a supported FE plate whose static reaction is its weight.
 //
 // Hertz (Johnson 1985, eqs. 11.23-11.24) for a sphere of radius R on a flat body, reduced mass
 // m* = m M / (m + M), E* = [(1 - ν1²)/E1 + (1 - ν2²)/E2]⁻¹, impact speed v:
@@ -10,7 +10,8 @@
 // structural compliance, which for an element size h much larger than the contact radius
 // a = √(R δ_max) (0.5 mm here) is of order F/(E h), a few per cent of δ_max at h = 10 mm and less
 // for coarser meshes (docs/theory.md sec. 12 gives the study). Waves radiated into the block take
-// O((v/c)^(3/5)) of the energy (Hunter 1957), < 1 % at 1 m/s. Hence the 5 % of the issue.
+// O((v/c)^(3/5)) of the energy (Hunter 1957), < 1 % at 1 m/s. Hence the 5 % asked of the
+// DEM–FEM coupling.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -188,7 +189,7 @@ TEST(DemFemImpact, BallOnThickSteelBlockFollowsHertz) {
 
 TEST(DemFemImpact, MultirateMatchesLockstep) {
   // DEM step t_c / 40 with the structure sub-stepping (h = 5 mm), against lock-step at the
-  // structure's step: peak force within 1 % (issue 5).
+  // structure's step: peak force within 1 %, the accuracy asked of the DEM–FEM coupling.
   const Impact multi = drop_on_block(20, 1.8e-6, false);
   const Impact lock = drop_on_block(20, 1.8e-6, true);
   std::printf("multirate: %d sub-steps, F_max %.2f N; lockstep: dt %.3g s, F_max %.2f N\n",

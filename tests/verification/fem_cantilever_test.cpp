@@ -3,7 +3,8 @@
 //
 // Reference (../shared/reference/benchmarks.md): delta = P L^3 / (3 E I) (Euler–Bernoulli), plus
 // Timoshenko's shear term P L / (k G A), k = 5/6 (0.2 % at L/h = 20); f_1 = (beta_1 L)^2 / (2 pi)
-// sqrt(E I / (rho A L^4)), beta_1 L = 1.8751. Tolerance 2 % (issue 4) at the mesh used here.
+// sqrt(E I / (rho A L^4)), beta_1 L = 1.8751. Tolerance 2 %, the accuracy asked of the FE
+// verification, at the mesh used here.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // Objectivity: a ring turned rigidly through 360 degrees stays stress-free (von Mises below 1e-6
-// E, issue 4). A small-strain element that is not objective would show stresses of order E times
-// the rotation angle. The ring is the lining mesh of a drum without lifters.
+// E, the bound asked of the FE verification). A small-strain element that is not objective would
+// show stresses of order E times the rotation angle. The ring is the lining mesh of a drum without
+// lifters.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,7 +77,7 @@ void spin_free_ring(fem::HexFormulation formulation) {
                                ? "free ring, one-point hex: "
                                : "free ring, 2x2x2 hex: ";
   expect_at_most({name + "max von Mises after a rigid turn", "Pa",
-                  "objectivity: stress-free rigid rotation (bound 1e-6 E, issue 4)"},
+                  "objectivity: stress-free rigid rotation (bound 1e-6 E)"},
                  vm, 1e-6 * m.youngs_modulus_Pa, Bound::below);
   expect_at_most({name + "node position error after 360 deg", "m", "1 % of the path"}, drift,
                  0.01 * omega * r * dt * static_cast<double>(steps), Bound::below);
@@ -113,7 +114,7 @@ TEST(FemObjectivity, DrivenRingTurnedThroughOneTurn) {
   vm = std::max(vm, max_von_mises(fe));
   std::printf("driven ring: %lld steps, max von Mises %.3g E\n", s, vm / m.youngs_modulus_Pa);
   expect_at_most({"driven ring: max von Mises after a turn", "Pa",
-                  "objectivity: stress-free rigid rotation (bound 1e-6 E, issue 4)"},
+                  "objectivity: stress-free rigid rotation (bound 1e-6 E)"},
                  vm, 1e-6 * m.youngs_modulus_Pa, Bound::below);
 }
 

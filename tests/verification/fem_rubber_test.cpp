@@ -1,8 +1,9 @@
 // Rubber: the uniaxial stress–stretch response of one hexahedron against the analytic laws
-// (issue 4: within 0.5 %). The element is stretched to lambda along x with equal lateral stretch
-// mu, found so that the lateral nodal forces vanish (uniaxial stress); its axial nodal force over
-// the reference area is the nominal stress. The references come from the strain energy in
-// principal stretches, derived here independently of the code's tensor formulas:
+// (within 0.5 %, the accuracy asked of the FE verification). The element is stretched to lambda
+// along x with equal lateral stretch mu, found so that the lateral nodal forces vanish (uniaxial
+// stress); its axial nodal force over the reference area is the nominal stress. The references come
+// from the strain energy in principal stretches, derived here independently of the code's tensor
+// formulas:
 //   Blatz–Ko  W = G/2 (sum 1/l_i^2 + 2 l1 l2 l3 - 5): lateral mu = lambda^(-1/4),
 //             P = G (lambda^(-1/2) - lambda^(-3))  (closed form);
 //   Neo-Hookean W = mu/2 (sum l_i^2 - 3) - mu ln J + lam/2 (ln J)^2: P_i = mu (l_i - 1/l_i) +

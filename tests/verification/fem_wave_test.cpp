@@ -1,7 +1,8 @@
 // Longitudinal wave in a slender bar: the arrival of a smooth pulse at two stations gives the bar
 // velocity c = sqrt(E / rho) (5172 m/s for steel, ../shared/reference/benchmarks.md) within 1 %
-// (issue 4). The bar is 1 m long with a 5 mm square section, far thinner than the pulse (about
-// 100 mm), so the lateral inertia correction (Rayleigh, ~ nu^2 pi^2 (r / lambda)^2) is below 0.1 %.
+// (the accuracy asked of the FE verification). The bar is 1 m long with a 5 mm square section, far
+// thinner than the pulse (about 100 mm), so the lateral inertia correction (Rayleigh, ~ nu^2 pi^2
+// (r / lambda)^2) is below 0.1 %.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The dry mill on an FE lining (issue 5), on slices of the SALA mill (cases/sala/dry-elastic.toml
-// with the full physics and fewer balls):
+// The dry mill on an FE lining (DEM–FEM coupling), on slices of the SALA mill
+// (cases/sala/dry-elastic.toml with the full physics and fewer balls):
 // - energy: the work of the drives equals what balls, contacts and structure store and dissipate,
 //   within 1 % (each term is measured independently; the residual is the integration and
 //   multi-rate exchange error);
@@ -107,9 +107,9 @@ TEST(MillElastic, StiffLiningGivesTheRigidMillsMeanTorque) {
   // A 100 mm slice (300 balls) over one revolution. Its mean torque carries a statistical error
   // of a few per cent (the torque fluctuates by ~25 % with a correlation time below 0.1 s), so
   // this test checks that the two means agree within three standard errors of their difference;
-  // the 2 % of the issue is met on the full mill over the same revolution (cases/sala/dry.toml
-  // against dry-elastic.toml, 3 s: +0.28 %, docs/theory.md sec. 12), where the error is smaller
-  // and the two runs stay correlated longer.
+  // the 2 % asked of the DEM–FEM coupling is met on the full mill over the same revolution
+  // (cases/sala/dry.toml against dry-elastic.toml, 3 s: +0.28 %, docs/theory.md sec. 12), where the
+  // error is smaller and the two runs stay correlated longer.
   const std::vector<std::string> sets = {"mill.length_m=0.1",
                                          "run.end_time_s=2.0",
                                          "drive.start_time_s=0.25",

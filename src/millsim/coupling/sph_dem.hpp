@@ -1,5 +1,5 @@
 // Pulp and balls (SPH–DEM), both ways. Each ball is a moving wall of the SPH fluid, built like
-// the mill's walls (the pulp issue's treatment, Adami, Hu & Adams 2012): a triangulated sphere
+// the mill's walls (sph/wall_boundary.cpp, after Adami, Hu & Adams 2012): a triangulated sphere
 // (geometry::icosphere) carries boundary particles that fill the ball to the kernel's depth on
 // concentric shells, and the SPH system extrapolates their pressure and no-slip velocity from the
 // fluid each step and keeps fluid particles out of the sphere (no-penetration correction). The

@@ -63,7 +63,7 @@ Report ball_buoyancy(double spacings) {
       "F = ({:.5g}, {:.5g}, {:.5g}) N, rho_f g V = {:.5g} N ({:+.2f} %); max speed {:.3g} m/s",
       sys.fluid().size(), sys.walls().size(), t.coupling->wall_particles().size(), measure_s,
       settle_s, fx, fy, fz, expected, 100.0 * (fy / expected - 1.0), vmax));
-  // The gate: within 3 % of ρ_f g V.
+  // The SPH–DEM coupling's acceptance: within 3 % of ρ_f g V.
   rep.checks.push_back(abs_at_most("F_y / (rho_f g V) - 1", fy / expected - 1.0, 0.03));
   // By symmetry no sideways force; 3 % of the buoyancy as for the vertical.
   rep.checks.push_back(

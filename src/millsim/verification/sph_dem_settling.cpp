@@ -29,7 +29,7 @@ Report ball_settling(double spacings) {
   rep.series["t_s"] = r.t_s;
   rep.series["speed_m_s"] = r.speed_m_s;
   rep.series["gap_m"] = r.gap_m;
-  // The gate: within 10 % of the measurement.
+  // The SPH–DEM coupling's acceptance: within 10 % of the measurement.
   rep.checks.push_back(
       abs_at_most("u_T / u_measured - 1", r.terminal_m_s / kTenCateE1Speed_m_s - 1.0, 0.10));
   // Levelled off: the window's two halves agree to 3 %, a third of the gate, so that the mean is

@@ -261,11 +261,12 @@ Report elastic_plate(int refine) {
       100.0 * (r.mean_m / alone - 1.0), r.rms_m, r.load_ratio));
   rep.series["t_s"] = r.t_s;
   rep.series["deflection_m"] = r.deflection_m;
-  // The issue's gate: plate theory within 5 %. The FE alone sits above thin-plate theory by the
-  // shear deformation of a plate of L/t = 20 (3.4 %), which the reference leaves out.
+  // The SPH–FEM coupling's acceptance: plate theory within 5 %. The FE alone sits above thin-plate
+  // theory by the shear deformation of a plate of L/t = 20 (3.4 %), which the reference leaves out.
   rep.checks.push_back(
       abs_at_most("mean mid-span deflection / 7.05e-5 m - 1", r.mean_m / kReference_m - 1.0, 0.05));
-  // The structure alone against plate theory with shear: the cantilever's 2 % (issue 4).
+  // The structure alone against plate theory with shear: the cantilever's 2 %, the accuracy
+  // asked of the FE verification.
   rep.checks.push_back(abs_at_most("plate alone / theory with shear - 1",
                                    alone / (theory.thin_m + theory.shear_m) - 1.0, 0.02));
   // The fluid's load on the plate: the column's weight, to the hydrostatic tank's 1 % (sec. 13).
