@@ -1,6 +1,6 @@
 // The ranks a run is spread over, as the physics sees them: reductions over all ranks and the
-// exchange of byte buffers between them. The systems (dem/, and later sph/ and fem/) take a Comm
-// and never call MPI themselves; SerialComm is the one-rank run, parallel/mpi_comm.* the MPI one.
+// exchange of byte buffers between them. The systems (dem/, sph/ and fem/) take a Comm and never
+// call MPI themselves; SerialComm is the one-rank run, parallel/mpi.* the MPI one.
 //
 // Every member is collective: all ranks call it, in the same order, or the run hangs.
 #pragma once

@@ -1,5 +1,6 @@
 // The one place where loops over particles, pairs and elements meet threads. Physics code passes
-// a per-item function and never writes a pragma itself; a GPU or MPI back end replaces this file.
+// a per-item function and never writes a pragma itself; a GPU back end would replace this file
+// (ranks are core/comm.hpp's).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // Closest point of a triangle to a point, and which feature (face, edge, vertex) it lies on.
-// Used by every sphere-against-surface contact (rigid walls now, FE surfaces later).
+// Used by every sphere-against-surface contact (rigid walls and FE surfaces) and the SPH walls.
 #pragma once
 
 #include <limits>

@@ -1,6 +1,6 @@
 // Particle generation on a lattice of spacing dp: which lattice points lie in the fluid region a
 // set of wall Surfaces encloses, and the boundary particles behind those surfaces, attached to
-// their triangles. Works for any closed set of oriented Surfaces (the mill now, FE linings later).
+// their triangles. Works for any closed set of oriented Surfaces (the mill's walls, an FE lining).
 #pragma once
 
 #include <array>
