@@ -86,7 +86,7 @@ int run_run(RunArgs args) {
   // is built (placing a large charge takes a while) stops the run before its first step,
   // with a checkpoint. Installed before the build, not just before the run loop: a process
   // started in the background of a script inherits SIGINT ignored, and a signal that came
-  // before the handler would be lost (the case of a sweep ran to its end).
+  // before the handler would be lost (a sweep's case would then run to its end).
   install_stop_handlers();
   if (args.end_time_s > 0.0)
     args.sets.push_back(fmt::format("run.end_time_s={:.17g}", args.end_time_s));

@@ -38,8 +38,8 @@ inline constexpr double kBallPenetrationLimit = 0.4;
 
 // The resolution the coupling needs: the buoyancy of a ball within 3 % of ρ g V, and the depth
 // it floats at to the same 3 %, need a ball diameter of at least this many SPH spacings
-// (docs/theory.md sec. 14: at 4 and 5 spacings the buoyancy was 2–4 % low and a floating ball
-// rode 0.4 and 0.24 mm high; at 6, cases/verification/sph-dem-*.toml pass).
+// (docs/theory.md sec. 14 gives the resolution study; at 6, cases/verification/sph-dem-*.toml
+// pass).
 inline constexpr double kMinBallDiameterInSpacings = 6.0;
 
 struct SphDemSettings {

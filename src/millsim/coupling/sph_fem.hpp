@@ -1,38 +1,20 @@
-// The pulp on the deforming structure (SPH–FEM), both ways. The structure's contact surface is
-// one of the SPH system's walls, treated like every other (the pulp issue's treatment, Adami, Hu
-// & Adams 2012): boundary particles hang from its triangles at fixed barycentric weights and
-// depth, so they follow the lining and lifters as the FE moves them, and the no-penetration
-// correction keeps the fluid in front of the deformed surface.
+// The pulp on the deforming structure (SPH–FEM), both ways (docs/theory.md sec. 15). The
+// structure's contact surface is one of the SPH system's walls, treated like every other
+// (sph/wall_boundary.cpp, after Adami, Hu & Adams 2012): boundary particles hang from its
+// triangles at fixed barycentric weights and depth, so they follow the lining as the FE moves it.
 //
-// Motion to the fluid. The SPH system sees a copy of the FE contact surface, moved once per SPH
-// step to the FE nodes' positions at the step's end. Its node velocities are the drive's rigid
-// rotation at that time plus the mean rate of the deformation over the SPH step (in the mill's
-// frame). The wall acceleration the fluid feels is the change of these velocities: the rotation
-// exactly, the deformation filtered to the fluid's own step. The lining's elastic vibrations
-// (kHz) lie far beyond what an SPH step can represent, and sampling them would alias them into the
-// wall pressure.
+// Motion to the fluid: a copy of the FE surface, moved once per SPH step to the FE nodes'
+// positions at the step's end, its velocities the drive's rotation plus the mean deformation rate
+// over the step (the lining's kHz vibrations, sampled, would alias into the wall pressure). The
+// wall acceleration of the boundary pressure (Adami et al. 2012, eq. 27) is the drive's rigid
+// part only, ω̇ e_z × x − ω² x⊥: the deformation's would load the fluid's inertia onto the surface
+// nodes' small lumped masses, which makes the coupling unstable.
 //
-// The pressure the boundary particles extrapolate from the fluid takes the wall's acceleration
-// (Adami et al. 2012, eq. 27): here the drive's rigid rotation only, ω̇ e_z × x − ω² x⊥, not the
-// deformation's. The deformation's acceleration would put the fluid's inertia directly on the
-// surface nodes, whose lumped masses are a small part of the lining's: with the load lagging the
-// motion by a step, that added mass made the coupling unstable (an elastic plate under water ran
-// away within 0.03 s, docs/theory.md sec. 15). The fluid still feels the deforming wall through
-// its motion: the wall's velocity in the continuity equation and no-slip condition, and its
-// position.
-//
-// Load to the structure. After each SPH step the fluid's force F_k on the surface's nodes (the
-// boundary particles' pressure and viscous forces spread by their weights, and the step's
-// no-penetration corrections) is the structure's load. The fluid's kick-drift-kick gives the
-// fluid the impulse −Δt_s F_k at t_k (half at the end of one step, half at the start of the
-// next); the structure receives +Δt_s F_k at the same instant, as the load Δt_s F_k / Δt_FE of
-// the first FE step of the next SPH step (a central-difference step's load is a kick at its
-// start). Fluid and structure then advance as one velocity-Verlet system in their interaction
-// (r-RESPA, as the balls in coupling/sph_dem.hpp): momentum is exchanged exactly and at once,
-// and the energy error stays bounded. A load held over the SPH step instead (the zero-order hold
-// of the balls' contacts on the structure) lags the motion by half a step and creates energy
-// ½ ΔF·Δx every step, for a stiff fluid on a compliant wall: the elastic plate under water grew
-// a 14 Hz oscillation from 1e-4 to 4e-3 m in 0.5 s with it.
+// Load to the structure: the fluid's force F_k on the surface's nodes after each SPH step is the
+// kick +Δt_s F_k of the first FE step of the next SPH step, the reverse of the fluid's own
+// kick-drift-kick impulse (r-RESPA, as for the balls in coupling/sph_dem.hpp): momentum is
+// exchanged exactly and the energy error stays bounded, where a load held over the step would
+// lag the motion and feed energy into a stiff fluid on a compliant wall.
 //
 // It reads the SPH system and the FE contact surface (DESIGN.md sec. 5); it knows neither the
 // balls nor the mill.

@@ -17,8 +17,8 @@ namespace {
 // al. evaluate it at the reference state, ρ₀ g·x_ba / c₀², which at depth d under a Tait
 // equation is too large by the factor (ρ/ρ₀)^(γ−2) ≈ 1 + (γ − 2) g d / c₀² (5 % at the bottom
 // of a column with c₀ = 10 √(g H)): the diffusion then pulls towards a pressure gradient that
-// much too steep, and the settled hydrostatic tank held particle pressures 1.6 % above ρ g d at
-// the floor. The local factor ρ_a / c_a² costs one pow() per particle, not per pair.
+// much too steep (docs/theory.md sec. 13). The local factor ρ_a / c_a² costs one pow() per
+// particle, not per pair.
 inline double hydrostatic_density_difference(double rho_over_c2_a, const Vec3& g,
                                              const Vec3& x_ba) {
   return rho_over_c2_a * g.dot(x_ba);
@@ -133,8 +133,7 @@ void SphSystem::density_rates_with(const K& kernel) {
                       : Vec3(-st.shifting_coefficient * h * f.velocity_m_s[a].norm() * sum.grad_c);
       // In 2-D the shift stays in the plane, as the acceleration does (forces_with): out of the
       // plane it would push a particle off by round-off further off (away from its neighbours),
-      // with nothing to bring it back; the particles then left the plane and the walls took
-      // out-of-plane loads the fluid never felt (a 2-D closed tank lost momentum balance).
+      // with nothing to bring it back (docs/theory.md sec. 13).
       if (planar) shift_[a][2] = 0.0;
     }
   });

@@ -22,9 +22,7 @@ constexpr double kTieFraction = 1e-9;
 // A lattice point in front of the nearest surface (signed distance > 0) is fluid, however close:
 // the points are a spacing apart whatever their class, so the fluid and the boundary particles
 // meet as the lattice does and the wall Adami's condition sees lies half way, on the surface.
-// (Leaving the points nearer than half a spacing empty, as on a face aligned with the lattice
-// where there are none, holed the fluid along a curved wall: in a mill at rest the liquid then
-// fell into the holes and moved at 0.2 m/s, with 100 times the kinetic energy it keeps now.)
+// Leaving a gap there would hole the fluid along a curved wall (docs/theory.md sec. 13).
 enum class Class : std::uint8_t { far, front, solid };
 
 struct Nearest {

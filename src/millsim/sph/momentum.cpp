@@ -14,9 +14,7 @@ namespace {
 // η² = 0.01 h² keeps the artificial viscosity finite for nearly coincident particles (Monaghan
 // 1992). The laminar term of Morris et al. (1997, eq. 8) needs no such guard here: its
 // x_ab·∇W/(r² + η²) = r² F/(r² + η²) with F = W'/r, which both kernels keep finite at r = 0, so it
-// is written as F itself. With η² it under-stated the viscosity by 1.25 % at h = 1.5 dp (the
-// lattice sum Σ V_b (−F) y_ab² r²/(r² + η²) is 0.985 instead of 0.997), which a Poiseuille
-// channel reads as a centre-line speed 1.5 % too high at every resolution.
+// is written as F itself (with η² it would under-state the viscosity, docs/theory.md sec. 13).
 constexpr double kEta2Fraction = 0.01;
 
 }  // namespace

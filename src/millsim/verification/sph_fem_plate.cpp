@@ -126,10 +126,9 @@ PlateRun run_coupled(int refine, double g) {
   // Mach 0.1 at the free-fall speed over the depth: the column's density varies by g H/c₀² = 1 %.
   st.eos.c0_m_s = 10.0 * std::sqrt(g * kDepth_m);
   // A slice along z between a front and a back wall, which the plate meets on its symmetry
-  // planes. (A fluid periodic along z over a structure that is not would let the two edges of
-  // the plate's surface part at the seam: the edge rows deflect apart under the fluid's
-  // particle-level noise, the fluid at the seam sees a step, and the plate and the fluid's
-  // first rows there ran away within 0.05 s.)
+  // planes: a fluid periodic along z over a structure that is not would let the two edges of the
+  // plate's surface part at the seam, a step the fluid there cannot follow (docs/theory.md
+  // sec. 15).
   const double width = kSliceSpacings * dp;
   const double depth = std::ceil(st.support_m() / dp) * dp;
   const double lid = kDepth_m + 4.0 * dp;  // above the free surface, closes the fluid region

@@ -26,11 +26,10 @@ namespace {
 // water (ν = 10⁻⁶ m²/s) nothing damps that on the scale of a few spacings (dp²/ν = 100 s), so the
 // tank holds a liquid of 1 Pa·s, the most viscous pulp of DESIGN §1: the hydrostatic pressure is
 // the same for every Newtonian liquid at rest, and the viscous time dp²/ν = 0.1 s lets the
-// rearranged particles come to rest within the 3 s simulated. (With water at the same resolution
-// the speeds are 0.006 m/s after 3 s and up to 0.014 m/s on the way.)
+// rearranged particles come to rest within the 3 s simulated (docs/theory.md sec. 13).
 // The cubic spline runs at h = 1.3 dp, its usual range (Monaghan 1992, §2.1: h ≈ 1.2–1.3 dp): at
 // 1.5 dp the spacing sits at the inflection of its gradient (q = 2/3) and the particles pair up
-// (Price 2012, §3.3), which throws the liquid about at 0.1 m/s.
+// (Price 2012, §3.3).
 
 struct TankResult {
   double floor_pressure_Pa, probe_Pa, probe_expected_Pa, rho_g_H, max_speed, sqrt_gH;

@@ -103,9 +103,8 @@ std::vector<Profile> run_poiseuille(int rows_across, const std::vector<double>& 
   // and without one the density drift (about −1e-6 Pa in 1 s here) turns the pressure negative.
   // It is kept at the scale of the flow's own stresses, p_b = ρ F L = 1e-4 Pa (twice the wall
   // shear stress). In the momentum equation a uniform p_b acts through the registry of the
-  // particle rows sliding over the wall particles, a force ∝ p_b: the steady profile error is
-  // 0.72 % of u_max at p_b = 0, 0.81 % at 1e-4 Pa, 1.6 % at 1e-3 Pa, 9.3 % at 1e-2 Pa, and at
-  // ρ₀ c₀² (0.7 Pa, the level of the linear equation of state p = c² ρ) the flow runs away.
+  // particle rows sliding over the wall particles, a force ∝ p_b that adds to the profile error
+  // (docs/theory.md sec. 13 gives the series).
   st.eos.background_Pa = kRho * kForce * kL;
   st.viscosity_Pa_s = kRho * kNu;
   st.alpha = 0.0;  // laminar viscosity only, as Morris et al.

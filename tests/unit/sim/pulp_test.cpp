@@ -67,10 +67,10 @@ TEST(PulpModel, ShellAndEndWallsHoldParticlesWithinTheBoundaryLimitLiftersKeepTh
 // Under a lifter a particle behind the shell is deeper behind the lifter (inside its sides'
 // lower edges) than behind the shell, and the deepest surface sets the limit. A particle 0.75 dp
 // beyond the shell's radius under the middle of a 12 mm lifter at dp = 10 mm is 0.96 dp from the
-// lifter's lower edges, within the lifters' limit of 1 dp, so no triangle corrects it (a
-// wet-quick run ended with such a particle 0.84 dp behind the shell, pulp_leaked = 1). The
-// mill's outer radial bound puts it back to the boundary limit, 0.45 dp beyond the radius, at
-// its angle, and the nearest mill triangle, the shell's, takes its outward momentum radially.
+// lifter's lower edges, within the lifters' limit of 1 dp, so no triangle corrects it
+// (docs/theory.md sec. 13 has the wet-quick run that showed it). The mill's outer radial bound puts
+// it back to the boundary limit, 0.45 dp beyond the radius, at its angle, and the nearest mill
+// triangle, the shell's, takes its outward momentum radially.
 TEST(PulpModel, OuterBoundHoldsParticlesUnderALifter) {
   const millsim::sim::Scenario s = water_mill();
   millsim::sim::PulpModel pulp(s, 0.0);
