@@ -126,10 +126,9 @@ PlateRun run_coupled(int refine, double g) {
   // Mach 0.1 at the free-fall speed over the depth: the column's density varies by g H/c₀² = 1 %.
   st.eos.c0_m_s = 10.0 * std::sqrt(g * kDepth_m);
   // A slice along z between a front and a back wall, which the plate meets on its symmetry
-  // planes. (A fluid periodic along z over a structure that is not would let the two edges of
-  // the plate's surface part at the seam: the edge rows deflect apart under the fluid's
-  // particle-level noise, the fluid at the seam sees a step, and the plate and the fluid's
-  // first rows there ran away within 0.05 s.)
+  // planes: a fluid periodic along z over a structure that is not would let the two edges of the
+  // plate's surface part at the seam, a step the fluid there cannot follow (docs/theory.md
+  // sec. 15).
   const double width = kSliceSpacings * dp;
   const double depth = std::ceil(st.support_m() / dp) * dp;
   const double lid = kDepth_m + 4.0 * dp;  // above the free surface, closes the fluid region
@@ -261,11 +260,12 @@ Report elastic_plate(int refine) {
       100.0 * (r.mean_m / alone - 1.0), r.rms_m, r.load_ratio));
   rep.series["t_s"] = r.t_s;
   rep.series["deflection_m"] = r.deflection_m;
-  // The issue's gate: plate theory within 5 %. The FE alone sits above thin-plate theory by the
-  // shear deformation of a plate of L/t = 20 (3.4 %), which the reference leaves out.
+  // The SPH–FEM coupling's acceptance: plate theory within 5 %. The FE alone sits above thin-plate
+  // theory by the shear deformation of a plate of L/t = 20 (3.4 %), which the reference leaves out.
   rep.checks.push_back(
       abs_at_most("mean mid-span deflection / 7.05e-5 m - 1", r.mean_m / kReference_m - 1.0, 0.05));
-  // The structure alone against plate theory with shear: the cantilever's 2 % (issue 4).
+  // The structure alone against plate theory with shear: the cantilever's 2 %, the accuracy
+  // asked of the FE verification.
   rep.checks.push_back(abs_at_most("plate alone / theory with shear - 1",
                                    alone / (theory.thin_m + theory.shear_m) - 1.0, 0.02));
   // The fluid's load on the plate: the column's weight, to the hydrostatic tank's 1 % (sec. 13).
