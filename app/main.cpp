@@ -62,7 +62,7 @@ int millsim_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Under mpirun: MPI for the run's ranks (DESIGN.md §8); otherwise one rank without MPI.
+  // Under mpirun: MPI for the run's ranks (docs/parallel.md); otherwise one rank without MPI.
   millsim::parallel::Environment mpi(argc, argv);
   const int code = millsim_main(argc, argv);
   // A rank that failed alone would leave the others waiting in their next collective: end them

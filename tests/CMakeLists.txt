@@ -22,7 +22,7 @@ foreach(dir ${MODULE_DIRS})
   endif()
 endforeach()
 
-# The module rule of DESIGN.md sec. 2 on the #include lines (which module may include which).
+# The module rule of docs/architecture.md sec. 1 on the #include lines (which module may include which).
 add_test(NAME unit.module_rule
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/module_rule.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(unit.module_rule PROPERTIES LABELS unit)

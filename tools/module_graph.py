@@ -10,7 +10,7 @@ into another module, or "app/..."). Prints the edge list, one "from -> to (files
 draws the modules in layers with matplotlib (no graphviz): a module sits one layer above the
 highest module it includes, so the arrows point down, from user to used; modules that include
 each other share a layer and their arrows are red. An include that breaks the module rule of
-DESIGN.md sec. 2 (checked by tests/architecture/module_rule.sh) is drawn red as well.
+docs/architecture.md sec. 1 (checked by tests/architecture/module_rule.sh) is drawn red as well.
 Regenerate the committed picture after a change of the module structure.
 """
 
@@ -26,7 +26,7 @@ APP = os.path.join(ROOT, "app")
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 SOURCE_SUFFIXES = (".hpp", ".cpp", ".h")
 
-# DESIGN.md sec. 2: what each module must not include.
+# docs/architecture.md sec. 1: what each module must not include.
 FORBIDDEN = {
     "dem": {"sph", "fem", "sim", "coupling", "app"},
     "sph": {"dem", "fem", "sim", "coupling", "app"},

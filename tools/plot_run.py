@@ -3,7 +3,7 @@
 
 Usage: /usr/bin/python3 tools/plot_run.py RUN_DIR [--allow-missing] [--compare OTHER_RUN_DIR]
 
-Reads (DESIGN.md section 6):
+Reads (README.md, the run folder):
   torque.csv            time_s,angle_deg,torque_Nm   the sampled (100 Hz) torque
   torque_full.csv       time_s,...,torque_Nm         optional: the torque at every time step
   torque_by_angle.csv   angle_deg,torque_Nm,samples  the mean torque in each angle bin

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The module rule of DESIGN.md sec. 2 on the #include lines of src/millsim: dem/, sph/ and fem/
+# The module rule of docs/architecture.md sec. 1 on the #include lines of src/millsim: dem/, sph/ and fem/
 # never include each other, nor sim/, coupling/ or app/; analysis/ and io/ (which read state)
 # never include sim/, coupling/ or app/. Prints each offending file, line and include; exit 1 if any.
 # Usage: module_rule.sh SOURCE_DIR   (the repository root)
@@ -56,7 +56,7 @@ check analysis sim coupling app
 check io sim coupling app
 
 if ((violations > 0)); then
-  echo "module rule: $violations offending include(s) (DESIGN.md sec. 2; tools/module_graph.py draws the modules)"
+  echo "module rule: $violations offending include(s) (docs/architecture.md sec. 1; tools/module_graph.py draws the modules)"
   exit 1
 fi
 echo "module rule: dem/, sph/, fem/, analysis/ and io/ include only what they may"

@@ -1,5 +1,5 @@
 // Equal-width bins over one turn of the mill, [0, 360°): the angular-position averaging of the SALA
-// torque measurement (DESIGN.md §1: 180 bins of 2°) and any other per-angle statistic.
+// torque measurement (the SALA reference case, docs/validation.md: 180 bins of 2°) and any other per-angle statistic.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // TorqueMeter: turns the simulated drive torque into what the SALA laboratory mill's load cell
-// reports (DESIGN.md §1): fixed-rate samples, averaged over time and over the mill's angular
+// reports (the SALA reference case, docs/validation.md): fixed-rate samples, averaged over time and over the mill's angular
 // position.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The traffic of particles between the slabs of a run over ranks (DESIGN.md §8), one pattern for
+// The traffic of particles between the slabs of a run over ranks (docs/parallel.md), one pattern for
 // every system that spreads its particles over slabs (dem/distribute.cpp, sph/distribute.cpp):
 // which particles leave their slab for which rank, which are ghosts of which neighbour slab, and
 // the exchange of their packed state. A system says what a particle's message holds; these say

@@ -1,5 +1,5 @@
 // Slabs along the mill axis (z): rank r owns the centres z in [cut[r-1], cut[r]), the first and
-// the last slab open to -∞ and +∞ (DESIGN.md §8: the charge moves in the cross-section, so axial
+// the last slab open to -∞ and +∞ (docs/parallel.md: the charge moves in the cross-section, so axial
 // slabs balance well).
 #pragma once
 

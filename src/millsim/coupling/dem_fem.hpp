@@ -3,7 +3,7 @@
 // friction history that survives a ball sliding from one triangle to the next, the force spread
 // to the triangle's nodes by barycentric weights and the wall velocity interpolated from them.
 // Action equals minus reaction, for forces and moments. It reads the balls and the Surface only
-// (DESIGN.md sec. 5): it knows neither the DEM system nor the FE system.
+// (docs/architecture.md sec. 1): it knows neither the DEM system nor the FE system.
 #pragma once
 
 #include <array>
@@ -69,7 +69,7 @@ class DemFemContact {
                 double max_radius_m, DemFemSettings settings = {})
       : DemFemContact(std::vector<dem::PairLaw>{law}, {}, surface, balls, max_radius_m, settings) {}
 
-  // Over the ranks of a distributed DemSystem (DESIGN.md sec. 8): each rank evaluates the
+  // Over the ranks of a distributed DemSystem (docs/parallel.md): each rank evaluates the
   // contacts of the balls it owns (its ghosts get no force: their owners integrate them), books
   // their reactions on the surface nodes as its share (the FE system sends them to the nodes'
   // owners, fem::FeSystem::gather_surface_loads), and the contacts' history and energy ledgers

@@ -16,7 +16,7 @@
 // A ball does not rotate its surface: a sphere is the same surface at any orientation, so its
 // nodes keep their offsets from the centre and take the velocity v + ω × r of the ball's surface.
 //
-// It reads the balls and the SPH system (DESIGN.md sec. 5); it knows neither the DEM system nor
+// It reads the balls and the SPH system (docs/architecture.md sec. 1); it knows neither the DEM system nor
 // the mill.
 #pragma once
 
@@ -92,7 +92,7 @@ class SphDemCoupling {
   // 0 with the first). The kinetic energy this gives the balls is booked as the fluid's work.
   void kick(dem::Balls& balls, double pair_dt_s, double correction_dt_s);
 
-  // Over ranks (the balls and the fluid spread in slabs, DESIGN.md §8): every rank holds every
+  // Over ranks (the balls and the fluid spread in slabs, docs/parallel.md): every rank holds every
   // ball's surface, placed from all balls (DemSystem::gather_balls(-1)) and gathered against
   // them; its SPH system books on them the load of the fluid it owns, and sum_loads adds the
   // ranks' shares (collective). kick_held then kicks the balls a rank holds, `global_id[k]`

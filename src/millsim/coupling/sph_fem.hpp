@@ -16,7 +16,7 @@
 // exchanged exactly and the energy error stays bounded, where a load held over the step would
 // lag the motion and feed energy into a stiff fluid on a compliant wall.
 //
-// It reads the SPH system and the FE contact surface (DESIGN.md sec. 5); it knows neither the
+// It reads the SPH system and the FE contact surface (docs/architecture.md sec. 1); it knows neither the
 // balls nor the mill.
 #pragma once
 

@@ -1,5 +1,5 @@
 // DemSystem over several ranks: slabs along z, migration of balls with their contact histories,
-// ghosts within contact reach of each slab (DESIGN.md §8; the method in system.hpp, distribute()).
+// ghosts within contact reach of each slab (docs/parallel.md; the method in system.hpp, distribute()).
 #include <fmt/format.h>
 
 #include <algorithm>

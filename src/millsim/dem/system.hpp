@@ -56,7 +56,7 @@ class DemSystem {
   std::vector<Vec3>& external_force_N() { return external_force_N_; }
   std::vector<Vec3>& external_torque_Nm() { return external_torque_Nm_; }
 
-  // Spreads the system over the ranks of `comm` in slabs along z (parallel runs, DESIGN.md §8).
+  // Spreads the system over the ranks of `comm` in slabs along z (parallel runs, docs/parallel.md).
   // Every rank calls it with the same full set of balls, before initialise(); each then keeps the
   // balls whose centres lie in its slab and holds copies (ghosts) of the other ranks' balls within
   // contact reach of it, renewed at every step. Balls change rank at the neighbour-list rebuilds,

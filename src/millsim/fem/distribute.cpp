@@ -1,6 +1,6 @@
 // FeSystem over several ranks: elements by the slab of their reference centroid, nodes by the
 // slab of their reference position, straddling elements' corner forces sent slot by slot to the
-// nodes' owners, and the owners' new node states to the ranks that need them (DESIGN.md §8; the
+// nodes' owners, and the owners' new node states to the ranks that need them (docs/parallel.md; the
 // method in system.hpp, distribute()).
 #include <fmt/format.h>
 

@@ -58,7 +58,7 @@ class FeSystem {
   // Places the structure at the drive angle, moving rigidly at omega about +z (at rest when 0).
   void initialise(double angle_rad, double omega_rad_s);
 
-  // Over several ranks (DESIGN.md §8; fem/distribute.cpp), called by every rank with the same
+  // Over several ranks (docs/parallel.md; fem/distribute.cpp), called by every rank with the same
   // mesh: rank r computes the elements whose reference centroid lies in its slab along `axis` and
   // integrates the nodes whose reference coordinate does. An element that straddles a cut is
   // computed by one rank; the forces its corners put on another rank's nodes go there each step,

@@ -1,4 +1,4 @@
-// The torque files of a run folder (DESIGN.md §6): torque.csv, the 100 Hz samples, and
+// The torque files of a run folder (README.md, the run folder): torque.csv, the 100 Hz samples, and
 // torque_by_angle.csv, the mean torque in each angle bin, both laid out like the SALA lab's files.
 #pragma once
 

@@ -1,4 +1,4 @@
-// MPI for a run spread over ranks (DESIGN.md §8). The program starts MPI only when an MPI
+// MPI for a run spread over ranks (docs/parallel.md). The program starts MPI only when an MPI
 // launcher started it (`mpirun -np N millsim run CASE`); run any other way it is one rank and
 // never touches MPI. The physics sees the ranks only through millsim::Comm (core/comm.hpp).
 #pragma once

@@ -178,7 +178,7 @@ void Simulation::build_dem() {
   initial_z_m_.clear();
   for (const Vec3& p : balls.position_m) initial_z_m_.push_back(p.z());
   dem_ = std::make_unique<dem::DemSystem>(std::move(balls), bb, bw, std::move(walls), settings);
-  // Over several ranks: slabs of equal length along the axis (DESIGN.md §8).
+  // Over several ranks: slabs of equal length along the axis (docs/parallel.md).
   if (comm_->size() > 1)
     dem_->distribute(*comm_, Slabs::uniform(0.0, s.drum.length_m, comm_->size()));
 }

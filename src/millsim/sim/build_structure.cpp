@@ -111,7 +111,7 @@ void Simulation::build_structure() {
                                    "= \"multirate\" or raise run.max_steps",
                                    info_.steps, s.end_time_s, dt_fe));
   } else if (dem_) {
-    // The structure sub-steps within each DEM step (multi-rate, DESIGN.md sec. 4).
+    // The structure sub-steps within each DEM step (multi-rate, docs/architecture.md sec. 3).
     fe_substeps_ = substeps_within(info_.dt_s, dt_fe);
     info_.fe_dt_s = info_.dt_s / fe_substeps_;
   } else {

@@ -35,7 +35,7 @@ class Part {
   virtual void after_run_step(double /*t_s*/, double /*dt_s*/) {}
 };
 
-// How a system takes part in the multi-rate stepping (DESIGN.md sec. 4). The run's step is the
+// How a system takes part in the multi-rate stepping (docs/architecture.md sec. 3). The run's step is the
 // step of the system that sets the clock (the balls, whose contacts the torque resolves), or
 // else the smallest one; a system with a larger stable step takes one step every n run steps,
 // one with a smaller step takes n sub-steps in each.

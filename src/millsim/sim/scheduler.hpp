@@ -1,5 +1,6 @@
-// The step loop of every run: one mechanism for any set of systems and couplings (DESIGN.md
-// sec. 4). The Scheduler forms the multi-rate groups from the steps the systems report:
+// The step loop of every run: one mechanism for any set of systems and couplings
+// (docs/architecture.md sec. 3). The Scheduler forms the multi-rate groups from the steps the
+// systems report:
 // - the run's step Δt is that of the system that sets the clock (the balls), else the smallest;
 // - a system that sub-steps (the structure) takes n = ⌈Δt / its step⌉ sub-steps of Δt/n in each
 //   run step, first;

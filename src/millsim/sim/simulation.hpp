@@ -104,7 +104,7 @@ class Simulation {
   bool coupled() const { return contact_ != nullptr; }
   const std::vector<Probe>& probes() const { return probes_; }
   const DriveProfile& drive() const { return drive_; }
-  // The initial charge cut into `ranks` slabs of equal length (millsim info; DESIGN.md §8).
+  // The initial charge cut into `ranks` slabs of equal length (millsim info; docs/parallel.md).
   SlabLoad slab_load(int ranks) const;
   bool has_pulp() const { return pulp_ != nullptr; }
   const PulpModel& pulp() const { return *pulp_; }

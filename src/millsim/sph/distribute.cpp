@@ -1,5 +1,5 @@
 // SphSystem over several ranks: slabs along one axis, migration of fluid particles at the
-// neighbour rebuilds, ghosts within the halo renewed twice a step (DESIGN.md §8; the method in
+// neighbour rebuilds, ghosts within the halo renewed twice a step (docs/parallel.md; the method in
 // system.hpp, distribute()).
 #include <fmt/format.h>
 

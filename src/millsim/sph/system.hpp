@@ -87,7 +87,7 @@ class SphSystem {
   void initialise();       // wall kinematics, neighbour lists and the first evaluation
   void step(double dt_s);  // one kick-drift-kick step
 
-  // Over several ranks (DESIGN.md §8; sph/distribute.cpp): called by every rank on a system
+  // Over several ranks (docs/parallel.md; sph/distribute.cpp): called by every rank on a system
   // built with the whole fluid, before initialise(). Rank r then owns the fluid particles whose
   // coordinate along `axis` lies in its slab and holds, as ghosts, the other ranks' particles
   // within halo_m() of it: everything an owned particle's evaluation reads (its neighbours, and

@@ -1,5 +1,5 @@
 // Mill power models against what is known without running them: the published critical-speed
-// rule and the SALA charge of DESIGN.md, published correlations evaluated by hand where they
+// rule and the SALA charge assumed in cases/sala/dry.toml, published correlations evaluated by hand where they
 // simplify, each model's geometry in limits that can be integrated by hand, and the trends the
 // models are known to show (docs/theory.md sec. 16 lists the sources).
 #include "millsim/analysis/power_models.hpp"
@@ -32,7 +32,7 @@ using millsim::analysis::MorrellCylinder;
 
 constexpr double kG = kStandardGravity_m_s2;
 
-// The SALA laboratory mill of DESIGN.md §1 with its assumed dry charge: 20 mm steel balls at 30 %
+// The SALA laboratory mill of the SALA reference case, docs/validation.md with its assumed dry charge: 20 mm steel balls at 30 %
 // bed filling and 0.4 bed porosity.
 MillPowerInput sala(double speed_fraction, double filling = 0.30) {
   MillPowerInput in;
@@ -61,7 +61,7 @@ double simpson(const std::function<double(double)>& f, double a, double b, int n
 // Inputs shared by the models
 
 TEST(PowerModels, CriticalSpeedIsTheDesignRule) {
-  // N_c = 42.3/√D rpm (DESIGN.md §1; the constant is given to three figures, ±0.12 %), and the
+  // N_c = 42.3/√D rpm (the SALA reference case, docs/validation.md; the constant is given to three figures, ±0.12 %), and the
   // SALA mill's 77 rpm.
   const double n_c_rpm = rpm(critical_speed_rad_s(0.300));
   EXPECT_NEAR(n_c_rpm, 42.3 / std::sqrt(0.300), 0.0012 * n_c_rpm);
@@ -69,7 +69,7 @@ TEST(PowerModels, CriticalSpeedIsTheDesignRule) {
 }
 
 TEST(PowerModels, SalaChargeMassIsTheBallCount) {
-  // 1367 balls of 20 mm steel (DESIGN.md: ≈ 1370 at 30 % filling and 0.4 porosity). The count is
+  // 1367 balls of 20 mm steel (the assumed charge: ≈ 1370 at 30 % filling and 0.4 porosity). The count is
   // a whole number of balls, so the two masses agree to about one ball in 1367 (0.1 %).
   const double ball_mass_kg = 7800.0 * kPi / 6.0 * std::pow(0.020, 3);
   const double count_mass_kg = 1367.0 * ball_mass_kg;

@@ -84,7 +84,7 @@ constexpr double kDt_s = 1e-4;  // 100 steps per 100 Hz sample
 constexpr long kStepsPerSecond = 10000;
 // 100°/s turns the mill exactly 1° per 100 Hz sample: 2 samples per 2° bin, 360 per revolution.
 const UniformRotation kAligned{100.0 * kRadPerDeg, 0.5 * kRadPerDeg};
-// The reference case: 75 % of the SALA critical speed N_c = 42.3/√D rpm, D = 0.3 m (DESIGN.md §1).
+// The reference case: 75 % of the SALA critical speed N_c = 42.3/√D rpm, D = 0.3 m (the SALA reference case, docs/validation.md).
 const UniformRotation kSala{0.75 * 42.3 / std::sqrt(0.3) * 2.0 * kPi / 60.0, 0.0};
 
 TEST(TorqueMeter, SamplesAt100HzWithTheMillAngleAtTheSampleInstant) {

@@ -88,7 +88,7 @@ void BallsOnStructure::load(io::ArchiveReader& a) {
 void BallsOnStructure::summarise(nlohmann::json& j) const {
   // The torque the structure's driven surface takes against the torque of the contact forces
   // the charge puts on it, averaged over the window: equal when the structure holds no changing
-  // angular momentum (DESIGN.md sec. 5).
+  // angular momentum (docs/theory.md sec. 12).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   j["torque_structure_drive_mean_Nm"] =
       window_s_ > 0.0 ? structure_torque_integral_Nms_ / window_s_ : nan;
