@@ -252,6 +252,7 @@ TEST(Checkpoint, ACheckpointOfAnotherScenarioIsRefused) {
 // both versions.
 TEST(Checkpoint, AnOlderFormatIsRefusedNamingBothVersions) {
   const fs::path dir = fresh_folder("old_format");
+  fs::create_directories(dir);
   millsim::io::write_container_file(dir / millsim::sim::kCheckpointFile, 11, "payload");
   try {
     millsim::sim::read_checkpoint(dir / millsim::sim::kCheckpointFile);
