@@ -35,12 +35,19 @@ Scheduler::Scheduler(std::vector<System*> systems) : systems_(std::move(systems)
     else
       outer_.push_back({s, run_steps_per_step(s->stable_dt_s(), dt_s_)});
   }
-  for (System* s : systems_) seconds_[s->name()] = 0.0;
+  for (System* s : systems_) system_seconds_.push_back(&(seconds_[s->name()] = 0.0));
+}
+
+double& Scheduler::seconds_of(const System& s) {
+  for (std::size_t k = 0; k < systems_.size(); ++k)
+    if (systems_[k] == &s) return *system_seconds_[k];
+  throw Error("a system the scheduler does not step");
 }
 
 void Scheduler::couple(std::vector<Coupling*> couplings) {
   couplings_ = std::move(couplings);
-  for (Coupling* c : couplings_) seconds_[c->name()] = 0.0;
+  coupling_seconds_.clear();
+  for (Coupling* c : couplings_) coupling_seconds_.push_back(&(seconds_[c->name()] = 0.0));
 }
 
 int Scheduler::rate(const System& system) const {
@@ -77,21 +84,22 @@ void Scheduler::after_restore() {
 
 // A system's step in two halves around the couplings' exchange, each part timed.
 void Scheduler::step_system(System& s, const StepTime& st, int substep) {
+  double& own = seconds_of(s);
   auto t0 = WallClock::now();
   s.begin_step(st);
-  seconds_[s.name()] += seconds_since(t0);
-  for (Coupling* c : couplings_) {
+  own += seconds_since(t0);
+  for (std::size_t k = 0; k < couplings_.size(); ++k) {
     t0 = WallClock::now();
-    c->exchange(s, st, substep);
-    seconds_[c->name()] += seconds_since(t0);
+    couplings_[k]->exchange(s, st, substep);
+    *coupling_seconds_[k] += seconds_since(t0);
   }
   t0 = WallClock::now();
   s.end_step(st);
-  seconds_[s.name()] += seconds_since(t0);
-  for (Coupling* c : couplings_) {
+  own += seconds_since(t0);
+  for (std::size_t k = 0; k < couplings_.size(); ++k) {
     t0 = WallClock::now();
-    c->after_step(s, st, substep);
-    seconds_[c->name()] += seconds_since(t0);
+    couplings_[k]->after_step(s, st, substep);
+    *coupling_seconds_[k] += seconds_since(t0);
   }
 }
 
@@ -101,10 +109,10 @@ bool Scheduler::step(long long step, const std::vector<Observer*>& observers) {
   const long long done = step - 1;  // run steps completed before this one
   for (const Member& m : outer_)
     if (done % m.rate == 0)
-      for (Coupling* c : couplings_) {
+      for (std::size_t k = 0; k < couplings_.size(); ++k) {
         const auto w = WallClock::now();
-        c->open_period(*m.system, done);
-        seconds_[c->name()] += seconds_since(w);
+        couplings_[k]->open_period(*m.system, done);
+        *coupling_seconds_[k] += seconds_since(w);
       }
   // Sub-steps tile the run step from its start.
   for (const Member& m : inner_) {

@@ -54,12 +54,15 @@ class Scheduler {
     int rate;  // sub-steps per run step (inner), run steps per step (outer), 1 (clock)
   };
   void step_system(System& s, const StepTime& st, int substep);
+  double& seconds_of(const System& s);
   std::vector<System*> systems_;
   std::vector<Coupling*> couplings_;
   std::vector<Member> inner_, outer_;
   System* clock_ = nullptr;
   double dt_s_ = 0.0;
   std::map<std::string, double> seconds_;
+  // Each part's entry of seconds_, found once (no lookup by name in the step loop).
+  std::vector<double*> system_seconds_, coupling_seconds_;
 };
 
 }  // namespace millsim::sim
