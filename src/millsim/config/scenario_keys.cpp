@@ -86,9 +86,8 @@ void add_pair(Schema& s, const std::string& section, const std::string& what) {
                  " contacts (Ai et al. 2011, η_r)."));
 }
 
-Schema build() {
-  Schema s;
-  // [run]
+// [run]
+void add_run_keys(Schema& s) {
   s.add(positive("run.end_time_s", "5.0", "s", 1e6, "Simulated time at which the run ends."));
   s.add(integer("run.seed", "1", 0, 2147483647,
                 "Seed of the random generator (ball sizes, placement jitter)."));
@@ -98,8 +97,10 @@ Schema build() {
   s.add(integer("run.max_steps", "10000000000", 1, 1e15,
                 "Refuse scenarios whose run.end_time_s / time step exceeds this many steps (guards "
                 "against typos: the default case takes about 2·10⁶)."));
+}
 
-  // [mill]
+// [mill]
+void add_mill_keys(Schema& s) {
   s.add(real("mill.inner_diameter_m", "0.300", "m", 0.02, 20.0,
              "Inner diameter D of the drum shell (the lifters stand inside it)."));
   s.add(real("mill.length_m", "0.450", "m", 0.01, 50.0, "Inner length L of the drum."));
@@ -126,8 +127,10 @@ Schema build() {
   s.add(real("mill.lifters.first_angle_deg", "0.0", "deg", -360.0, 360.0,
              "Angular position of the first lifter's centre line at t = 0, about +z from +x."));
   add_material(s, "mill.material", "liner and lifters");
+}
 
-  // [drive]
+// [drive]
+void add_drive_keys(Schema& s) {
   s.add(real("drive.speed_rpm", "", "rpm", 0.0, 1000.0,
              "Mill speed. Give this or `fraction_of_critical`, not both."));
   s.add(real("drive.fraction_of_critical", "", "-", 0.0, 3.0,
@@ -141,8 +144,10 @@ Schema build() {
              "The mill stands still until this time while the charge settles under gravity."));
   s.add(real("drive.ramp_time_s", "0.2", "s", 0.0, 1e6,
              "Time over which the speed rises linearly from 0 to the set speed."));
+}
 
-  // [balls] and [charge]
+// [balls] and [charge]
+void add_charge_keys(Schema& s) {
   add_material(s, "balls", "grinding balls");
   s.add(real("charge.filling_fraction", "0.30", "-", 0.0, 0.6,
              "Bed filling J: volume of the ball bed, voids included, over the drum volume πD²L/4. "
@@ -180,8 +185,10 @@ Schema build() {
   s.add(real("charge.placement_gap", "0.05", "-", 0.0, 1.0,
              "Initial lattice spacing is (1 + gap) × the largest diameter; balls are jittered by "
              "a fraction of the gap, placed lowest first, then fall and settle."));
+}
 
-  // [structure]: the lining and lifters as explicit finite elements (docs/theory.md, sec. 11).
+// [structure]: the lining and lifters as explicit finite elements (docs/theory.md, sec. 11).
+void add_structure_keys(Schema& s) {
   s.add(text("structure.model", "\"rigid\"", {"rigid", "fe"},
              "`rigid`: the mill surfaces are rigid triangles (DEM walls); `fe`: the lining and "
              "lifters are a deformable finite-element structure driven at its outer surface; "
@@ -283,8 +290,10 @@ Schema build() {
                    " (K / μ of 100 or more for a nearly incompressible rubber; the time step "
                    "falls as √K)."));
   }
+}
 
-  // [pulp]
+// [pulp]
+void add_pulp_keys(Schema& s) {
   s.add(boolean("pulp.enabled", "false",
                 "Fill the mill with pulp (SPH fluid): alone, or with the ball charge (the wet "
                 "mill, coupled both ways, docs/theory.md sec. 14). In the wet mill the lining "
@@ -384,8 +393,10 @@ Schema build() {
              "structure the pressures are sampled at every SPH step and written in the "
              "structure's probe rows (structure.probe_interval_s).",
              false));
+}
 
-  // [contact]
+// [contact]
+void add_contact_keys(Schema& s) {
   s.add(text("contact.normal_law", "\"hertz\"", dem::normal_law_names(),
              "Normal contact law: " + dem::normal_law_docs() + " (docs/theory.md sec. 1)."));
   s.add(text("contact.rolling_law", "\"epsd\"", dem::rolling_law_names(),
@@ -417,8 +428,10 @@ Schema build() {
              true));
   add_pair(s, "contact.ball_ball", "ball-ball");
   add_pair(s, "contact.ball_liner", "ball-liner");
+}
 
-  // [analysis]
+// [analysis]
+void add_analysis_keys(Schema& s) {
   s.add(positive("analysis.sample_rate_hz", "100.0", "Hz", 1e7,
                  "Sampling rate of the torque signal (the experiment's 100 Hz)."));
   s.add(integer("analysis.angle_bins", "180", 1, 36000,
@@ -433,8 +446,10 @@ Schema build() {
            "the sampling instant."));
   s.add(positive("analysis.charge_shape_interval_s", "0.02", "s", 1e6,
                  "Interval between snapshots used for the toe and shoulder angles."));
+}
 
-  // [output]
+// [output]
+void add_output_keys(Schema& s) {
   s.add(text("output.directory", "\"\"", {},
              "Run folder. Empty: runs/<scenario name>. `--out` overrides it."));
   s.add(real("output.vtk_interval_s", "0.05", "s", 0.0, 1e6,
@@ -445,8 +460,10 @@ Schema build() {
                  "Interval between rows of energy.csv."));
   s.add(positive("output.progress_interval_s", "1.0", "s", 1e6,
                  "Wall-clock interval between progress lines."));
+}
 
-  // Checkpoints (docs/restart.md).
+// Checkpoints (docs/restart.md).
+void add_checkpoint_keys(Schema& s) {
   s.add(real("checkpoint.interval_s", "0", "s", 0.0, 1e6,
              "Simulated time between checkpoints (checkpoint.bin in the run folder); 0 writes "
              "none by simulated time."));
@@ -457,6 +474,21 @@ Schema build() {
       boolean("checkpoint.at_end", "true",
               "Write a checkpoint when the run ends or is interrupted (SIGINT, SIGTERM), so it can "
               "be resumed or continued to a later end time with `millsim run --resume DIR`."));
+}
+
+// Every key, in the order of docs/input-reference.md.
+Schema build() {
+  Schema s;
+  add_run_keys(s);
+  add_mill_keys(s);
+  add_drive_keys(s);
+  add_charge_keys(s);
+  add_structure_keys(s);
+  add_pulp_keys(s);
+  add_contact_keys(s);
+  add_analysis_keys(s);
+  add_output_keys(s);
+  add_checkpoint_keys(s);
   return s;
 }
 

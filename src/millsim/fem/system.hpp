@@ -153,6 +153,15 @@ class FeSystem {
   void restore(FeState state);
 
  private:
+  // Construction, in this order (system_setup.cpp).
+  void set_up_hexahedra();
+  void set_up_tetrahedra();
+  void set_up_node_slots();
+  void set_up_fixed_nodes();
+  void set_up_contact_surface();
+
+  std::string region_text(std::size_t e) const;  // "lining" or "lifter N", for messages
+
   void compute_forces();  // f_int_ and element states at x_, v_
   // Over ranks: the slot forces of other ranks' nodes to their owners; the owners' new node
   // states to the ranks that need them.

@@ -153,19 +153,8 @@ std::string num(double v) {
   return fmt::format("{:g}", v);
 }
 
-}  // namespace
-
-Scenario build_scenario(const config::Config& c) {
-  Scenario s;
-  s.source = c.source();
-  s.name = c.source().stem().string();
-  s.canonical_text = c.canonical_text();
-  s.end_time_s = c.real("run.end_time_s");
-  s.seed = static_cast<unsigned>(c.integer("run.seed"));
-  s.threads = static_cast<int>(c.integer("run.threads"));
-  s.max_steps = c.integer("run.max_steps");
-
-  // Geometry.
+// [mill]: the drum, its lifters and an STL liner.
+void read_mill(const config::Config& c, Scenario& s) {
   s.drum.inner_diameter_m = c.real("mill.inner_diameter_m");
   s.drum.length_m = c.real("mill.length_m");
   s.drum.end_walls = c.boolean("mill.end_walls");
@@ -197,6 +186,10 @@ Scenario build_scenario(const config::Config& c) {
                        "an existing STL file (looked for " + s.liner_stl.string() + ")");
   }
   s.liner_stl_unit_m = c.real("mill.liner_stl_unit_m");
+}
+
+// Which systems run, the combinations of keys they refuse, and the ball and liner materials.
+void read_systems(const config::Config& c, Scenario& s) {
   s.structure = structure(c);
   s.charge_enabled = c.boolean("charge.enabled");
   if (s.structure.fe && !s.liner_stl.empty())
@@ -228,9 +221,13 @@ Scenario build_scenario(const config::Config& c) {
                      "parametric drum");
   s.ball_material = material(c, "balls");
   s.liner_material = material(c, "mill.material");
+}
 
-  // Charge.
+// [charge]; returns the mean ball diameter (m).
+double read_charge(const config::Config& c, Scenario& s) {
   auto& ch = s.charge;
+  const auto& l = s.drum.lifters;
+  const double radius = 0.5 * s.drum.inner_diameter_m;
   const std::string dist = c.string("charge.size_distribution");
   ch.distribution = dist == "uniform" ? SizeDistribution::uniform
                     : dist == "list"  ? SizeDistribution::list
@@ -281,11 +278,16 @@ Scenario build_scenario(const config::Config& c) {
   if (d_max >= s.drum.length_m)
     throw InputError("charge.diameter_m", num(d_max), "a ball diameter smaller than mill.length_m");
 
-  // Drive.
+  return d_mean;
+}
+
+// [drive], with the critical speed on the basis chosen.
+void read_drive(const config::Config& c, double mean_ball_diameter_m, Scenario& s) {
   auto& dr = s.drive;
   dr.critical_speed_basis = c.string("drive.critical_speed_basis");
   dr.critical_speed_rpm = geometry::critical_speed_rpm(
-      s.drum.inner_diameter_m, dr.critical_speed_basis == "ball_centre" ? d_mean : 0.0);
+      s.drum.inner_diameter_m,
+      dr.critical_speed_basis == "ball_centre" ? mean_ball_diameter_m : 0.0);
   if (c.has_value("drive.speed_rpm") && c.has_value("drive.fraction_of_critical"))
     throw InputError("drive.fraction_of_critical", c.text_of("drive.fraction_of_critical"),
                      "to be unset when drive.speed_rpm is given (" + c.text_of("drive.speed_rpm") +
@@ -298,8 +300,10 @@ Scenario build_scenario(const config::Config& c) {
         dr.critical_speed_rpm;
   dr.start_time_s = c.real("drive.start_time_s");
   dr.ramp_time_s = c.real("drive.ramp_time_s");
+}
 
-  // Contact.
+// [contact]
+void read_contact(const config::Config& c, Scenario& s) {
   s.normal_law = dem::normal_law_from_name(c.string("contact.normal_law"));
   s.rolling_law = dem::rolling_law_from_name(c.string("contact.rolling_law"));
   s.tangential_damping = c.boolean("contact.tangential_damping");
@@ -314,8 +318,10 @@ Scenario build_scenario(const config::Config& c) {
   s.max_overlap_fraction = c.real("contact.max_overlap_fraction");
   s.ball_ball = pair(c, "contact.ball_ball");
   s.ball_liner = pair(c, "contact.ball_liner");
+}
 
-  // Analysis and output.
+// [analysis], [output] and [checkpoint].
+void read_output(const config::Config& c, Scenario& s) {
   const AnalysisSettings analysis_keys = analysis_settings(c);
   s.torque = analysis_keys.torque;
   s.charge_shape_interval_s = analysis_keys.charge_shape_interval_s;
@@ -330,6 +336,26 @@ Scenario build_scenario(const config::Config& c) {
   s.checkpoint.interval_s = c.real("checkpoint.interval_s");
   s.checkpoint.wall_interval_s = c.real("checkpoint.wall_interval_s");
   s.checkpoint.at_end = c.boolean("checkpoint.at_end");
+}
+
+}  // namespace
+
+Scenario build_scenario(const config::Config& c) {
+  Scenario s;
+  s.source = c.source();
+  s.name = c.source().stem().string();
+  s.canonical_text = c.canonical_text();
+  s.end_time_s = c.real("run.end_time_s");
+  s.seed = static_cast<unsigned>(c.integer("run.seed"));
+  s.threads = static_cast<int>(c.integer("run.threads"));
+  s.max_steps = c.integer("run.max_steps");
+
+  read_mill(c, s);
+  read_systems(c, s);
+  const double d_mean = read_charge(c, s);
+  read_drive(c, d_mean, s);
+  read_contact(c, s);
+  read_output(c, s);
 
   // Absurd but well-typed: a charge too large for the machine or the grids, a time step beyond
   // the stability limit, a run of too many steps. Refused here, before anything is allocated.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -32,75 +33,108 @@ struct Nearest {
 
 }  // namespace
 
-Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
-                      const LatticeSpec& spec) {
-  const double dp = spec.dp_m;
-  if (!(dp > 0.0) || !std::isfinite(dp)) throw Error("SPH lattice: spacing must be positive");
-  if (!(spec.wall_depth_m >= 0.0)) throw Error("SPH lattice: wall depth must be >= 0");
-  if (spec.dimension != 2 && spec.dimension != 3) throw Error("SPH lattice: dimension 2 or 3");
+namespace {
 
-  std::vector<geometry::TriangleMesh> meshes(surfaces.size());
-  std::vector<const geometry::TriangleMesh*> mesh_ptrs;
+// The lattice's box: its lower corner, point counts along each axis and spacing.
+struct Box {
+  Vec3 lo;
+  std::array<long long, 3> n{};
+  double dp = 0.0;
+  int dimension = 3;
+  double plane_z = 0.0;  // the points' z in 2-D
+
+  long long total() const { return n[0] * n[1] * n[2]; }
+  std::array<long long, 3> ijk(long long idx) const {
+    return {idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1])};
+  }
+  long long index(const std::array<long long, 3>& c) const {
+    return (c[2] * n[1] + c[1]) * n[0] + c[0];
+  }
+  Vec3 point(long long idx) const {
+    const auto c = ijk(idx);
+    Vec3 p(lo[0] + (static_cast<double>(c[0]) + 0.5) * dp,
+           lo[1] + (static_cast<double>(c[1]) + 0.5) * dp,
+           lo[2] + (static_cast<double>(c[2]) + 0.5) * dp);
+    if (dimension == 2) p[2] = plane_z;
+    return p;
+  }
+  // The point whose cell holds p, or -1 outside the box.
+  long long index_of(const Vec3& p) const {
+    std::array<long long, 3> c{};
+    for (int d = 0; d < 3; ++d) {
+      c[d] = static_cast<long long>(std::floor((p[d] - lo[d]) / dp));
+      if (dimension == 2 && d == 2) c[d] = 0;
+      if (c[d] < 0 || c[d] >= n[d]) return -1;
+    }
+    return index(c);
+  }
+};
+
+// The box: the given one, or the surfaces' bounding box with a margin of whole spacings (so that
+// walls on the box faces lie half a spacing from the nearest lattice points).
+Box lattice_box(const std::vector<const geometry::Surface*>& surfaces, const LatticeSpec& spec) {
+  const double dp = spec.dp_m;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
   Vec3 hi = Vec3::Constant(std::numeric_limits<double>::lowest());
-  for (std::size_t s = 0; s < surfaces.size(); ++s) {
-    meshes[s].name = surfaces[s]->name;
-    meshes[s].nodes_m = surfaces[s]->nodes_m;
-    meshes[s].triangles = surfaces[s]->triangles;
-    mesh_ptrs.push_back(&meshes[s]);
-    for (const Vec3& p : surfaces[s]->nodes_m) {
+  for (const auto* surface : surfaces)
+    for (const Vec3& p : surface->nodes_m) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-  }
   if (spec.lower_m[0] <= spec.upper_m[0]) {
     lo = spec.lower_m;
     hi = spec.upper_m;
   } else {
     if (lo[0] > hi[0]) throw Error("SPH lattice: no surfaces and no lattice box");
-    // A whole number of spacings, so that walls on the box faces lie half a spacing from the
-    // nearest lattice points.
     const double margin = std::ceil((spec.wall_depth_m + dp) / dp - 1e-9) * dp;
     lo -= Vec3::Constant(margin);
     hi += Vec3::Constant(margin);
   }
-  std::array<long long, 3> n{};
+  Box box;
+  box.lo = lo;
+  box.dp = dp;
+  box.dimension = spec.dimension;
+  box.plane_z = spec.seed_m[2];
   for (int d = 0; d < 3; ++d) {
     const double cells = (hi[d] - lo[d]) / dp;
     if (spec.periodic[d]) {
-      n[d] = std::llround(cells);
-      if (std::abs(cells - static_cast<double>(n[d])) > 1e-6 * cells)
+      box.n[d] = std::llround(cells);
+      if (std::abs(cells - static_cast<double>(box.n[d])) > 1e-6 * cells)
         throw Error(
             fmt::format("SPH lattice: periodic length {} m along axis {} is not a "
                         "multiple of the spacing {} m",
                         hi[d] - lo[d], d, dp));
     } else {
-      n[d] = std::max(1LL, static_cast<long long>(std::floor(cells)));
+      box.n[d] = std::max(1LL, static_cast<long long>(std::floor(cells)));
     }
   }
-  if (spec.dimension == 2) n[2] = 1;
-  const long long total = n[0] * n[1] * n[2];
-  if (total > kMaxLatticePoints)
-    throw Error(fmt::format("SPH lattice: {} lattice points at dp = {} m is too many", total, dp));
-  auto point = [&](long long i, long long j, long long k) {
-    Vec3 p(lo[0] + (static_cast<double>(i) + 0.5) * dp, lo[1] + (static_cast<double>(j) + 0.5) * dp,
-           lo[2] + (static_cast<double>(k) + 0.5) * dp);
-    if (spec.dimension == 2) p[2] = spec.seed_m[2];
-    return p;
-  };
+  if (spec.dimension == 2) box.n[2] = 1;
+  if (box.total() > kMaxLatticePoints)
+    throw Error(
+        fmt::format("SPH lattice: {} lattice points at dp = {} m is too many", box.total(), dp));
+  return box;
+}
 
-  const double reach = spec.wall_depth_m + dp;
+// Each point's nearest surface within the wall depth + dp, and its class from the signed distance.
+void classify(const std::vector<const geometry::Surface*>& surfaces, const LatticeSpec& spec,
+              const Box& box, std::vector<Class>& cls, std::vector<Nearest>& nearest) {
+  std::vector<geometry::TriangleMesh> meshes(surfaces.size());
+  std::vector<const geometry::TriangleMesh*> mesh_ptrs;
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    meshes[s].name = surfaces[s]->name;
+    meshes[s].nodes_m = surfaces[s]->nodes_m;
+    meshes[s].triangles = surfaces[s]->triangles;
+    mesh_ptrs.push_back(&meshes[s]);
+  }
+  const double reach = spec.wall_depth_m + box.dp;
   spatial::TriangleGrid grid;
-  if (!mesh_ptrs.empty()) grid = spatial::TriangleGrid(mesh_ptrs, reach, std::max(reach, dp));
-  const double tie = kTieFraction * dp;
-
-  std::vector<Class> cls(static_cast<std::size_t>(total), Class::far);
-  std::vector<Nearest> nearest(static_cast<std::size_t>(total));
-  parallel_for(static_cast<std::size_t>(total), [&](std::size_t idx) {
-    const long long i = static_cast<long long>(idx) % n[0];
-    const long long j = (static_cast<long long>(idx) / n[0]) % n[1];
-    const long long k = static_cast<long long>(idx) / (n[0] * n[1]);
-    const Vec3 p = point(i, j, k);
+  if (!mesh_ptrs.empty()) grid = spatial::TriangleGrid(mesh_ptrs, reach, std::max(reach, box.dp));
+  const double tie = kTieFraction * box.dp;
+  const auto total = static_cast<std::size_t>(box.total());
+  cls.assign(total, Class::far);
+  nearest.assign(total, Nearest{});
+  parallel_for(total, [&](std::size_t idx) {
+    const Vec3 p = box.point(static_cast<long long>(idx));
     std::vector<spatial::SignedDistance> best(surfaces.size());
     if (!mesh_ptrs.empty()) {
       const auto [first, last] = grid.candidates(p);
@@ -126,34 +160,28 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
       cls[idx] = Class::front;
     }
   });
+}
 
-  // Flood the fluid region from the seed through every point not behind a surface.
-  auto index_of = [&](const Vec3& p) -> long long {
-    long long ijk[3];
-    for (int d = 0; d < 3; ++d) {
-      ijk[d] = static_cast<long long>(std::floor((p[d] - lo[d]) / dp));
-      if (spec.dimension == 2 && d == 2) ijk[d] = 0;
-      if (ijk[d] < 0 || ijk[d] >= n[d]) return -1;
-    }
-    return (ijk[2] * n[1] + ijk[1]) * n[0] + ijk[0];
-  };
-  const long long seed = index_of(spec.seed_m);
+// The fluid region: flooded from the seed through every point not behind a surface.
+std::vector<std::uint8_t> flood_fluid(const LatticeSpec& spec, const Box& box,
+                                      const std::vector<Class>& cls) {
+  const long long seed = box.index_of(spec.seed_m);
   if (seed < 0 || cls[seed] == Class::solid)
     throw Error(
         fmt::format("SPH lattice: the seed point ({:.4g}, {:.4g}, {:.4g}) m is not inside "
                     "the fluid region enclosed by the walls",
                     spec.seed_m[0], spec.seed_m[1], spec.seed_m[2]));
-  std::vector<std::uint8_t> reached(static_cast<std::size_t>(total), 0);
+  std::vector<std::uint8_t> reached(static_cast<std::size_t>(box.total()), 0);
   std::deque<long long> queue{seed};
   reached[seed] = 1;
-  const int dims = spec.dimension;
+  const auto& n = box.n;
   while (!queue.empty()) {
     const long long idx = queue.front();
     queue.pop_front();
-    long long ijk[3] = {idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1])};
-    for (int d = 0; d < dims; ++d) {
+    const auto ijk = box.ijk(idx);
+    for (int d = 0; d < spec.dimension; ++d) {
       for (int step = -1; step <= 1; step += 2) {
-        long long nb[3] = {ijk[0], ijk[1], ijk[2]};
+        auto nb = ijk;
         nb[d] += step;
         if (nb[d] < 0 || nb[d] >= n[d]) {
           if (!spec.periodic[d])
@@ -163,39 +191,59 @@ Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
                 d));
           nb[d] = (nb[d] + n[d]) % n[d];
         }
-        const long long j = (nb[2] * n[1] + nb[1]) * n[0] + nb[0];
+        const long long j = box.index(nb);
         if (reached[j] || cls[j] == Class::solid) continue;
         reached[j] = 1;
         queue.push_back(j);
       }
     }
   }
+  return reached;
+}
+
+// A wall point attached to its nearest triangle: barycentric coordinates of its projection onto
+// the triangle's plane, and its offset along the normal.
+void attach(const geometry::Surface& s, const Nearest& nr, const Vec3& p, double cell_volume,
+            WallParticles& walls) {
+  const auto& t = s.triangles[nr.triangle];
+  const Vec3& a = s.nodes_m[t[0]];
+  const Vec3 e1 = s.nodes_m[t[1]] - a, e2 = s.nodes_m[t[2]] - a;
+  const Vec3 normal = e1.cross(e2).normalized();
+  const double offset = (p - a).dot(normal);
+  const Vec3 r = p - offset * normal - a;
+  const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+  const double r1 = r.dot(e1), r2 = r.dot(e2);
+  const double det = d11 * d22 - d12 * d12;
+  const double l1 = (d22 * r1 - d12 * r2) / det;
+  const double l2 = (d11 * r2 - d12 * r1) / det;
+  walls.add(nr.surface, nr.triangle, {1.0 - l1 - l2, l1, l2}, offset, cell_volume, p);
+}
+
+}  // namespace
+
+Lattice build_lattice(const std::vector<const geometry::Surface*>& surfaces,
+                      const LatticeSpec& spec) {
+  const double dp = spec.dp_m;
+  if (!(dp > 0.0) || !std::isfinite(dp)) throw Error("SPH lattice: spacing must be positive");
+  if (!(spec.wall_depth_m >= 0.0)) throw Error("SPH lattice: wall depth must be >= 0");
+  if (spec.dimension != 2 && spec.dimension != 3) throw Error("SPH lattice: dimension 2 or 3");
+  const Box box = lattice_box(surfaces, spec);
+  std::vector<Class> cls;
+  std::vector<Nearest> nearest;
+  classify(surfaces, spec, box, cls, nearest);
+  const std::vector<std::uint8_t> reached = flood_fluid(spec, box, cls);
 
   Lattice out;
   out.cell_volume = spec.dimension == 2 ? dp * dp : dp * dp * dp;
-  for (long long idx = 0; idx < total; ++idx) {
-    const long long i = idx % n[0], j = (idx / n[0]) % n[1], k = idx / (n[0] * n[1]);
-    const Vec3 p = point(i, j, k);
+  for (long long idx = 0; idx < box.total(); ++idx) {
+    const Vec3 p = box.point(idx);
     if (reached[idx]) {
       out.fluid_points_m.push_back(p);  // reached points are never solid
       continue;
     }
     const Nearest& nr = nearest[idx];
     if (cls[idx] != Class::solid || -nr.signed_distance > spec.wall_depth_m) continue;
-    // Attach to the triangle: barycentric coordinates of the projection onto its plane.
-    const auto& s = *surfaces[nr.surface];
-    const auto& t = s.triangles[nr.triangle];
-    const Vec3& a = s.nodes_m[t[0]];
-    const Vec3 e1 = s.nodes_m[t[1]] - a, e2 = s.nodes_m[t[2]] - a;
-    const Vec3 normal = e1.cross(e2).normalized();
-    const double offset = (p - a).dot(normal);
-    const Vec3 r = p - offset * normal - a;
-    const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
-    const double r1 = r.dot(e1), r2 = r.dot(e2);
-    const double det = d11 * d22 - d12 * d12;
-    const double l1 = (d22 * r1 - d12 * r2) / det;
-    const double l2 = (d11 * r2 - d12 * r1) / det;
-    out.walls.add(nr.surface, nr.triangle, {1.0 - l1 - l2, l1, l2}, offset, out.cell_volume, p);
+    attach(*surfaces[nr.surface], nr, p, out.cell_volume, out.walls);
   }
   return out;
 }

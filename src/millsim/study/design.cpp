@@ -218,6 +218,115 @@ std::vector<double> range_values(double start, double stop, int count, bool log)
   return v;
 }
 
+namespace {
+
+// The levels of `range = {start, stop, count, scale}`.
+std::vector<Level> range_levels(const toml::node& range, const std::string& section,
+                                const std::string& key, const std::filesystem::path& file) {
+  std::vector<Level> levels;
+  const auto* rt = range.as_table();
+  const std::string rs = section + ".range";
+  if (!rt)
+    throw InputError(where(rs, range, file), value_text(range),
+                     "a table {start = , stop = , count = , scale = \"linear\"|\"log\"}");
+  check_keys(*rt, rs, {"start", "stop", "count", "scale"}, file);
+  const double start = get_number(*rt, rs, "start", file);
+  const double stop = get_number(*rt, rs, "stop", file);
+  if (!rt->get("count"))
+    throw InputError(rs + ".count", "(not set)", "an integer >= 2: this key is required");
+  const auto count = get_integer(*rt, rs, "count", file, 2, kMaxRangeCount, 2);
+  const bool log = get_string(*rt, rs, "scale", file, {"linear", "log"}, "linear") == "log";
+  if (log && !(start > 0 && stop > 0))
+    throw InputError(where(rs, range, file), value_text(range),
+                     "start > 0 and stop > 0 for scale = \"log\"");
+  if (start == stop) throw InputError(where(rs, range, file), value_text(range), "start != stop");
+  const auto* spec = config::scenario_schema().find(key);
+  const bool integer = spec && spec->type == config::KeyType::integer;
+  for (const double x : range_values(start, stop, static_cast<int>(count), log)) {
+    Level l;
+    l.number = integer ? std::round(x) : x;
+    l.toml = integer ? fmt::format("{}", static_cast<long long>(*l.number)) : float_text(x);
+    l.label = integer ? l.toml : fmt::format("{:.6g}", x);
+    levels.push_back(l);
+  }
+  return levels;
+}
+
+// One [[vary]] entry.
+Factor parse_factor(const toml::node& entry, const std::string& section, Design design,
+                    const std::vector<std::string>& varied, const std::filesystem::path& file) {
+  const std::filesystem::path dir = file.parent_path().empty() ? "." : file.parent_path();
+  const toml::table& vt = *entry.as_table();
+  check_keys(vt, section, {"key", "values", "range", "baseline"}, file);
+  Factor f;
+  f.key = get_string(vt, section, "key", file, {}, "");
+  if (f.key.empty())
+    throw InputError(where(section, entry, file), "(no key)",
+                     "`key = \"section.name\"`: the scenario key to vary, or \"base\"");
+  const bool is_base = f.key == kBaseKey;
+  if (!is_base)
+    check_scenario_key(f.key, where(section + ".key", *vt.get("key"), file), '"' + f.key + '"');
+  if (std::find(varied.begin(), varied.end(), f.key) != varied.end())
+    throw InputError(where(section + ".key", *vt.get("key"), file), '"' + f.key + '"',
+                     "a key not varied by another [[vary]] entry");
+  const auto* values = vt.get("values");
+  const auto* range = vt.get("range");
+  if ((values != nullptr) == (range != nullptr))
+    throw InputError(where(section, entry, file), f.key,
+                     "exactly one of `values = [...]` and `range = {start, stop, count}`");
+  if (values) {
+    const std::string name = where(section + ".values", *values, file);
+    const auto* list = values->as_array();
+    if (!list || list->empty()) throw InputError(name, value_text(*values), "a non-empty list");
+    for (const auto& item : *list)
+      f.levels.push_back(is_base ? base_level(item, name, dir) : level_of(item, name));
+  } else {
+    if (is_base)
+      throw InputError(where(section + ".range", *range, file), value_text(*range),
+                       "`values = [\"file.toml\", ...]` for key \"base\"");
+    f.levels = range_levels(*range, section, f.key, file);
+  }
+  for (std::size_t i = 0; i < f.levels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (f.levels[i].toml == f.levels[j].toml ||
+          id_safe(f.levels[i].label) == id_safe(f.levels[j].label))
+        throw InputError(where(section, entry, file), f.levels[i].toml,
+                         fmt::format("distinct values of {} (this one is given twice)", f.key));
+  if (const auto* b = vt.get("baseline")) {
+    const std::string name = where(section + ".baseline", *b, file);
+    if (design != Design::one_at_a_time)
+      throw InputError(name, value_text(*b), "no baseline: it is for design = \"one-at-a-time\"");
+    f.baseline = is_base ? base_level(*b, name, dir) : level_of(*b, name);
+  }
+  return f;
+}
+
+// [set], then the command line's --set: the keys every case fixes.
+void add_fixed_keys(const toml::table& root, const std::vector<std::string>& sets,
+                    const std::vector<std::string>& varied, const std::filesystem::path& file,
+                    Study& s) {
+  std::vector<std::string> fixed_keys;
+  if (const auto* set = root.get("set")) {
+    if (!set->is_table())
+      throw InputError(where("set", *set, file), value_text(*set),
+                       "a table of scenario keys and values");
+    flatten_set(*set->as_table(), "", file, s.fixed, fixed_keys);
+  }
+  for (const auto& a : sets) {
+    if (a.find('=') == std::string::npos || a.find('=') == 0)
+      throw InputError("--set", a, "key=value, e.g. --set analysis.settling_time_s=1");
+    check_scenario_key(key_of(a), "--set " + key_of(a), a.substr(a.find('=') + 1));
+    s.fixed.push_back(a);
+    fixed_keys.push_back(key_of(a));
+  }
+  for (const auto& k : fixed_keys)
+    if (std::find(varied.begin(), varied.end(), k) != varied.end())
+      throw InputError("set." + k, "(fixed)",
+                       "a key that is either fixed ([set], --set) or varied ([[vary]]), not both");
+}
+
+}  // namespace
+
 Study parse_study(const std::string& toml_text_in, const std::filesystem::path& file,
                   const std::vector<std::string>& sets) {
   toml::table root;
@@ -271,75 +380,8 @@ Study parse_study(const std::string& toml_text_in, const std::filesystem::path& 
       throw InputError(where("vary", *v, file), value_text(*v),
                        "[[vary]] tables, each with `key` and `values` or `range`");
     for (const auto& entry : *arr) {
-      const toml::table& vt = *entry.as_table();
       const std::string section = fmt::format("vary[{}]", s.factors.size());
-      check_keys(vt, section, {"key", "values", "range", "baseline"}, file);
-      Factor f;
-      f.key = get_string(vt, section, "key", file, {}, "");
-      if (f.key.empty())
-        throw InputError(where(section, entry, file), "(no key)",
-                         "`key = \"section.name\"`: the scenario key to vary, or \"base\"");
-      const bool is_base = f.key == kBaseKey;
-      if (!is_base)
-        check_scenario_key(f.key, where(section + ".key", *vt.get("key"), file), '"' + f.key + '"');
-      if (std::find(varied.begin(), varied.end(), f.key) != varied.end())
-        throw InputError(where(section + ".key", *vt.get("key"), file), '"' + f.key + '"',
-                         "a key not varied by another [[vary]] entry");
-      const auto* values = vt.get("values");
-      const auto* range = vt.get("range");
-      if ((values != nullptr) == (range != nullptr))
-        throw InputError(where(section, entry, file), f.key,
-                         "exactly one of `values = [...]` and `range = {start, stop, count}`");
-      if (values) {
-        const std::string name = where(section + ".values", *values, file);
-        const auto* list = values->as_array();
-        if (!list || list->empty()) throw InputError(name, value_text(*values), "a non-empty list");
-        for (const auto& item : *list)
-          f.levels.push_back(is_base ? base_level(item, name, dir) : level_of(item, name));
-      } else {
-        if (is_base)
-          throw InputError(where(section + ".range", *range, file), value_text(*range),
-                           "`values = [\"file.toml\", ...]` for key \"base\"");
-        const auto* rt = range->as_table();
-        const std::string rs = section + ".range";
-        if (!rt)
-          throw InputError(where(rs, *range, file), value_text(*range),
-                           "a table {start = , stop = , count = , scale = \"linear\"|\"log\"}");
-        check_keys(*rt, rs, {"start", "stop", "count", "scale"}, file);
-        const double start = get_number(*rt, rs, "start", file);
-        const double stop = get_number(*rt, rs, "stop", file);
-        if (!rt->get("count"))
-          throw InputError(rs + ".count", "(not set)", "an integer >= 2: this key is required");
-        const auto count = get_integer(*rt, rs, "count", file, 2, kMaxRangeCount, 2);
-        const bool log = get_string(*rt, rs, "scale", file, {"linear", "log"}, "linear") == "log";
-        if (log && !(start > 0 && stop > 0))
-          throw InputError(where(rs, *range, file), value_text(*range),
-                           "start > 0 and stop > 0 for scale = \"log\"");
-        if (start == stop)
-          throw InputError(where(rs, *range, file), value_text(*range), "start != stop");
-        const auto* spec = config::scenario_schema().find(f.key);
-        const bool integer = spec && spec->type == config::KeyType::integer;
-        for (const double x : range_values(start, stop, static_cast<int>(count), log)) {
-          Level l;
-          l.number = integer ? std::round(x) : x;
-          l.toml = integer ? fmt::format("{}", static_cast<long long>(*l.number)) : float_text(x);
-          l.label = integer ? l.toml : fmt::format("{:.6g}", x);
-          f.levels.push_back(l);
-        }
-      }
-      for (std::size_t i = 0; i < f.levels.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-          if (f.levels[i].toml == f.levels[j].toml ||
-              id_safe(f.levels[i].label) == id_safe(f.levels[j].label))
-            throw InputError(where(section, entry, file), f.levels[i].toml,
-                             fmt::format("distinct values of {} (this one is given twice)", f.key));
-      if (const auto* b = vt.get("baseline")) {
-        const std::string name = where(section + ".baseline", *b, file);
-        if (s.design != Design::one_at_a_time)
-          throw InputError(name, value_text(*b),
-                           "no baseline: it is for design = \"one-at-a-time\"");
-        f.baseline = is_base ? base_level(*b, name, dir) : level_of(*b, name);
-      }
+      Factor f = parse_factor(entry, section, s.design, varied, file);
       varied.push_back(f.key);
       s.factors.push_back(std::move(f));
     }
@@ -360,25 +402,7 @@ Study parse_study(const std::string& toml_text_in, const std::filesystem::path& 
                            s.base.string() + " is not one");
   }
 
-  // [set], then the command line's --set.
-  std::vector<std::string> fixed_keys;
-  if (const auto* set = root.get("set")) {
-    if (!set->is_table())
-      throw InputError(where("set", *set, file), value_text(*set),
-                       "a table of scenario keys and values");
-    flatten_set(*set->as_table(), "", file, s.fixed, fixed_keys);
-  }
-  for (const auto& a : sets) {
-    if (a.find('=') == std::string::npos || a.find('=') == 0)
-      throw InputError("--set", a, "key=value, e.g. --set analysis.settling_time_s=1");
-    check_scenario_key(key_of(a), "--set " + key_of(a), a.substr(a.find('=') + 1));
-    s.fixed.push_back(a);
-    fixed_keys.push_back(key_of(a));
-  }
-  for (const auto& k : fixed_keys)
-    if (std::find(varied.begin(), varied.end(), k) != varied.end())
-      throw InputError("set." + k, "(fixed)",
-                       "a key that is either fixed ([set], --set) or varied ([[vary]]), not both");
+  add_fixed_keys(root, sets, varied, file, s);
   return s;
 }
 
