@@ -3,6 +3,8 @@
 // recorder that runs one impact and returns its peak force, contact duration and rebound.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -169,6 +171,29 @@ inline double floor_overlap_m(const DemSystem& s) {
 inline double pair_overlap_m(const DemSystem& s) {
   const Balls& b = s.balls();
   return b.radius_m[0] + b.radius_m[1] - (b.position_m[0] - b.position_m[1]).norm();
+}
+
+// The restitution of a head-on impact of two equal balls of `m` and radius r meeting at relative
+// speed v: relative normal velocity after / before. The step is the contact time at v over
+// steps_per_contact; they start five steps apart.
+inline double head_on_restitution(const PairLaw& law, const Material& m, double radius_m,
+                                  double speed_m_s, double steps_per_contact) {
+  constexpr double kApproachSteps = 5.0;
+  const double mass = sphere_mass_kg(m, radius_m);
+  const double dt = contact_time_s(law, 0.5 * radius_m, 0.5 * mass, speed_m_s) / steps_per_contact;
+  const double gap = speed_m_s * kApproachSteps * dt;
+  Balls balls;
+  balls.add(Vec3(-radius_m - 0.5 * gap, 0.0, 0.0), radius_m, m.density_kg_m3,
+            Vec3(0.5 * speed_m_s, 0.0, 0.0));
+  balls.add(Vec3(radius_m + 0.5 * gap, 0.0, 0.0), radius_m, m.density_kg_m3,
+            Vec3(-0.5 * speed_m_s, 0.0, 0.0));
+  DemSystem system(balls, law, law, {}, settings_without_gravity(dt, 0.1));
+  system.initialise();
+  const ImpactRecord rec =
+      run_impact(system, pair_overlap_m, 50 * static_cast<long>(steps_per_contact));
+  EXPECT_TRUE(rec.separated);
+  const Balls& b = system.balls();
+  return (b.velocity_m_s[1].x() - b.velocity_m_s[0].x()) / speed_m_s;
 }
 
 }  // namespace millsim::dem::testing

@@ -20,7 +20,6 @@ using namespace millsim::dem::testing;
 constexpr double kRadius_m = 0.01;
 constexpr double kLinearStiffness_N_m = 1e7;  // δ_max = v √(m*/k) = 2 % of R at 5 m/s
 constexpr double kStepsPerContact = 200.0;
-constexpr double kApproachSteps = 5.0;
 // The damping is the exact inverse of e(α) for either law, so only the time integration separates
 // the run from the input: velocity Verlet evaluates the damping with the half-step velocity, an
 // error of first order in dt that grows with the damping (at t_c/200: -0.57 % Hertz, +0.55 %
@@ -31,27 +30,6 @@ Material steel() {
   return material("steel", 2.0e11, 0.30, 7800.0);
 }
 
-// Relative normal velocity after / before for two equal balls meeting at relative speed v.
-double measured_restitution(const PairLaw& law, double speed_m_s) {
-  const Material m = steel();
-  const double mass = sphere_mass_kg(m, kRadius_m);
-  const double t_c = contact_time_s(law, 0.5 * kRadius_m, 0.5 * mass, speed_m_s);  // sets dt only
-  const double dt = t_c / kStepsPerContact;
-  const double gap = speed_m_s * kApproachSteps * dt;
-  Balls balls;
-  balls.add(Vec3(-kRadius_m - 0.5 * gap, 0.0, 0.0), kRadius_m, m.density_kg_m3,
-            Vec3(0.5 * speed_m_s, 0.0, 0.0));
-  balls.add(Vec3(kRadius_m + 0.5 * gap, 0.0, 0.0), kRadius_m, m.density_kg_m3,
-            Vec3(-0.5 * speed_m_s, 0.0, 0.0));
-  DemSystem system(balls, law, law, {}, settings_without_gravity(dt, 0.1));
-  system.initialise();
-  const ImpactRecord rec =
-      run_impact(system, pair_overlap_m, 50 * static_cast<long>(kStepsPerContact));
-  EXPECT_TRUE(rec.separated);
-  const Balls& b = system.balls();
-  return (b.velocity_m_s[1].x() - b.velocity_m_s[0].x()) / speed_m_s;
-}
-
 void check_law(NormalLaw normal, double stiffness_N_m) {
   const ScopedThreadCount serial(1);
   const Material m = steel();
@@ -59,7 +37,7 @@ void check_law(NormalLaw normal, double stiffness_N_m) {
     const PairLaw law = make_pair_law(normal, RollingLaw::none, m, m,
                                       PairProperties{e, 0.3, 0.0, 0.0}, stiffness_N_m);
     for (double speed : {0.5, 5.0}) {
-      const double measured = measured_restitution(law, speed);
+      const double measured = head_on_restitution(law, m, kRadius_m, speed, kStepsPerContact);
       std::printf("[restitution] %-6s e_in %.1f  v %.1f m/s  e_out %.5f (%+.2e)\n",
                   to_string(normal).c_str(), e, speed, measured, measured / e - 1.0);
       const std::string source = "the input e (Tsuji et al. 1992 damping; benchmarks.md)";

@@ -34,22 +34,7 @@ Material steel() {
 }
 
 double binary_restitution(const PairLaw& law, double speed_m_s) {
-  const Material m = steel();
-  const double mass = sphere_mass_kg(m, kRadius_m);
-  const double dt = contact_time_s(law, 0.5 * kRadius_m, 0.5 * mass, speed_m_s) / kStepsPerContact;
-  const double gap = speed_m_s * kApproachSteps * dt;
-  Balls balls;
-  balls.add(Vec3(-kRadius_m - 0.5 * gap, 0.0, 0.0), kRadius_m, m.density_kg_m3,
-            Vec3(0.5 * speed_m_s, 0.0, 0.0));
-  balls.add(Vec3(kRadius_m + 0.5 * gap, 0.0, 0.0), kRadius_m, m.density_kg_m3,
-            Vec3(-0.5 * speed_m_s, 0.0, 0.0));
-  DemSystem system(balls, law, law, {}, settings_without_gravity(dt, 0.1));
-  system.initialise();
-  const ImpactRecord rec =
-      run_impact(system, pair_overlap_m, 50 * static_cast<long>(kStepsPerContact));
-  EXPECT_TRUE(rec.separated);
-  const Balls& b = system.balls();
-  return (b.velocity_m_s[1].x() - b.velocity_m_s[0].x()) / speed_m_s;
+  return head_on_restitution(law, steel(), kRadius_m, speed_m_s, kStepsPerContact);
 }
 
 double wall_restitution(const PairLaw& law, double speed_m_s) {
