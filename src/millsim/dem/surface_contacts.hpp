@@ -99,12 +99,14 @@ struct SurfaceScan {
 // the old contact nearest its point, or fresh), evaluate(candidate, slot, inherited) computes the
 // contact into the slot. Old contacts no new one inherited add their spring energies to the two
 // dissipation ledgers. merge_cos: see select_physical_contacts.
+// Inlined into its callers: each calls it once per ball with its own evaluate, and a call through
+// the lambdas costs the DEM step a few per cent.
 template <class Triangles, class Slot, std::size_t kSlots, class WallOf, class Evaluate>
-SurfaceScan surface_contacts(const Triangles& triangles, const Vec3& x, double radius,
-                             double merge_cos, const std::array<Slot, kSlots>& old_slots,
-                             int old_count, std::array<Slot, kSlots>& new_slots, WallOf&& wall_of,
-                             Evaluate&& evaluate, double& dissipated_tangential_J,
-                             double& dissipated_rolling_J) {
+[[gnu::always_inline]] inline SurfaceScan surface_contacts(
+    const Triangles& triangles, const Vec3& x, double radius, double merge_cos,
+    const std::array<Slot, kSlots>& old_slots, int old_count, std::array<Slot, kSlots>& new_slots,
+    WallOf&& wall_of, Evaluate&& evaluate, double& dissipated_tangential_J,
+    double& dissipated_rolling_J) {
   SurfaceScan scan;
   const auto [first, last] = triangles.range(x);
   scan.scanned = last - first;
