@@ -3,18 +3,23 @@
 # outputs with the stored references (tests/reference/<case>/): every file byte for byte (the VTK
 # files and files over 256 KB by SHA-256), summary.json in every key but the timings. A refactoring must keep them all.
 #
-#   bash scripts/compare_reference.sh [--threads N] [--only NAME] [--update] [BINARY]
+#   bash scripts/compare_reference.sh [--threads N] [--only NAME] [--set KEY=VALUE]... [--update]
+#                                     [BINARY]
 #
 # BINARY defaults to build/release/millsim. --threads runs every case on N OpenMP threads (the
 # results do not depend on it). --update writes the references from BINARY instead of comparing
 # (only for a change that is meant to alter results: say so in the commit). Exit code 1 when any
-# case differs.
+# case differs. --set adds a key to every run (a key added since the references, at the setting
+# that keeps the old behaviour): the outputs must then be the same but for scenario.toml and
+# scenario_hash.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 threads=1 only="" update=0 bin=build/release/millsim
+sets=() other=()
 while (($#)); do
   case "$1" in
     --threads) threads="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); other=(--other-scenario); shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --update) update=1; shift ;;
     *) bin="$1"; shift ;;
@@ -32,10 +37,10 @@ while IFS='|' read -r name ranks args; do
   start=$(date +%s)
   # shellcheck disable=SC2086
   if ((ranks > 1)); then
-    OMP_NUM_THREADS=$threads mpirun -np "$ranks" --oversubscribe "$bin" run $args --threads "$threads" \
+    OMP_NUM_THREADS=$threads mpirun -np "$ranks" --oversubscribe "$bin" run $args "${sets[@]}" --threads "$threads" \
       --out "$out" --quiet >"$tmp/$name.log" 2>&1
   else
-    OMP_NUM_THREADS=$threads "$bin" run $args --threads "$threads" --out "$out" --quiet \
+    OMP_NUM_THREADS=$threads "$bin" run $args "${sets[@]}" --threads "$threads" --out "$out" --quiet \
       >"$tmp/$name.log" 2>&1
   fi
   rc=$?
@@ -58,7 +63,7 @@ for n in sorted(os.listdir(out)):
 open(os.path.join(ref, "large.sha256"), "w").write(c.large_hashes(out))
 PY
     echo "updated $name (${secs} s)"
-  elif /usr/bin/python3 tools/compare_runs.py "$ref" "$out"; then
+  elif /usr/bin/python3 tools/compare_runs.py "${other[@]}" "$ref" "$out"; then
     echo "ok   $name (${secs} s, $threads thread(s), $ranks rank(s))"
   else
     echo "FAIL $name: outputs differ from $ref"; failed=1

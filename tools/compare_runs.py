@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Compares two run folders of millsim: every output file byte for byte, summary.json key by key.
 
-Usage: compare_runs.py REFERENCE_DIR RUN_DIR
+Usage: compare_runs.py [--other-scenario] REFERENCE_DIR RUN_DIR
 The reference folder holds summary.json, the small output files, and large.sha256: the SHA-256 of
 every VTK file and of every output file larger than LARGE_BYTES (too large to keep). Keys that measure the machine rather than the physics
-(timings, throughputs, thread counts) are not compared. Exit code 0 when equal, 1 otherwise.
+(timings, throughputs, thread counts) are not compared. --other-scenario: the run's scenario is meant to differ from the reference's in its text only
+(a key added with the old behaviour as a setting): scenario.toml and scenario_hash are not compared.
+Exit code 0 when equal, 1 otherwise.
 """
 import hashlib
 import json
@@ -43,26 +45,30 @@ def large_hashes(run_dir):
     return "\n".join(lines) + "\n"
 
 
-def summary_differences(a, b, path=""):
-    """The keys where two summaries differ, timings left out."""
+SCENARIO_FILES = {"scenario.toml"}
+SCENARIO_KEYS = {"scenario_hash"}
+
+
+def summary_differences(a, b, path="", ignore=frozenset()):
+    """The keys where two summaries differ, timings (and `ignore`) left out."""
     out = []
     for k in sorted(set(a) | set(b)):
-        if k in TIMING_KEYS:
+        if k in TIMING_KEYS or k in ignore:
             continue
         where = f"{path}{k}"
         if k not in a or k not in b:
             out.append(f"{where}: only in {'run' if k not in a else 'reference'}")
         elif isinstance(a[k], dict) and isinstance(b[k], dict):
-            out.extend(summary_differences(a[k], b[k], where + "."))
+            out.extend(summary_differences(a[k], b[k], where + ".", ignore))
         elif a[k] != b[k] and not (a[k] != a[k] and b[k] != b[k]):  # NaN equals NaN here
             out.append(f"{where}: reference {a[k]!r}, run {b[k]!r}")
     return out
 
 
-def compare(ref_dir, run_dir):
+def compare(ref_dir, run_dir, other_scenario=False):
     problems = []
     for name in sorted(os.listdir(ref_dir)):
-        if skipped(name):
+        if skipped(name) or (other_scenario and name in SCENARIO_FILES):
             continue
         ref_path = os.path.join(ref_dir, name)
         if name == "large.sha256":
@@ -77,7 +83,8 @@ def compare(ref_dir, run_dir):
             problems.append(f"{name}: missing")
         elif name == "summary.json":
             with open(ref_path) as fa, open(run_path) as fb:
-                problems.extend(summary_differences(json.load(fa), json.load(fb)))
+                problems.extend(summary_differences(json.load(fa), json.load(fb),
+                                                    ignore=SCENARIO_KEYS if other_scenario else frozenset()))
         elif open(ref_path, "rb").read() != open(run_path, "rb").read():
             problems.append(f"{name}: differs")
     for name in sorted(os.listdir(run_dir)):
@@ -88,10 +95,13 @@ def compare(ref_dir, run_dir):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    other_scenario = "--other-scenario" in args
+    args = [a for a in args if a != "--other-scenario"]
+    if len(args) != 2:
         print(__doc__)
         return 2
-    problems = compare(sys.argv[1], sys.argv[2])
+    problems = compare(args[0], args[1], other_scenario)
     for p in problems:
         print(f"  {p}")
     return 1 if problems else 0

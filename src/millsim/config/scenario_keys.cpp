@@ -108,6 +108,12 @@ void add_mill_keys(Schema& s) {
       boolean("mill.end_walls", "true", "Close the drum with flat end walls at z = 0 and z = L."));
   s.add(real("mill.facet_angle_deg", "1.0", "deg", 0.1, 10.0,
              "Angle subtended by one facet of the triangulated shell (smaller is smoother)."));
+  s.add(text("mill.wall_contact", "\"exact\"", {"exact", "facets"},
+             "How the balls meet the parametric shell and the end walls. `exact`: as the "
+             "cylinder r = D/2 and the planes z = 0 and z = L themselves, one test per ball and "
+             "surface; `facets`: as the triangles of the meshed shell (`facet_angle_deg`) and "
+             "end walls. The lifters, an STL liner and the FE lining are always met as "
+             "triangles; the pulp and the VTK frames use the triangles either way."));
   s.add(text("mill.liner_stl", "\"\"", {},
              "Custom liner (shell and lifters) from an STL file, binary or ASCII, path relative to "
              "the scenario file. Replaces the parametric shell and lifters; end walls still "

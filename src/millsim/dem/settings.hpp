@@ -2,7 +2,10 @@
 // enclosure, and the limits beyond which the run stops (overlap, step stability).
 #pragma once
 
+#include <vector>
+
 #include "millsim/core/types.hpp"
+#include "millsim/dem/exact_surfaces.hpp"
 
 namespace millsim::dem {
 
@@ -15,6 +18,8 @@ struct DemSettings {
   // Contacts of one ball with wall triangles whose normals differ by less than this are one
   // contact (a faceted smooth wall); larger differences are real corners with two contacts.
   double wall_merge_angle_deg = 10.0;
+  // Walls the balls meet as exact shapes (their triangles are then for output only).
+  std::vector<ExactSurface> exact_surfaces;
   double max_overlap_fraction = 0.1;  // overlap / radius beyond which the run stops
   // The space the walls enclose, as a cylinder about the z axis: a ball whose centre lies more
   // than its radius outside it has passed through a wall and stops the run. Radius 0: no check.

@@ -12,6 +12,7 @@
 
 #include "millsim/core/types.hpp"
 #include "millsim/dem/contact_law.hpp"
+#include "millsim/dem/exact_surfaces.hpp"
 #include "millsim/dem/state.hpp"
 #include "millsim/dem/wall_contact.hpp"
 #include "millsim/geometry/surface.hpp"
@@ -23,12 +24,21 @@ namespace millsim::dem {
 // plane but apart from the triangle, or touching it.
 enum class TriangleTest { beyond_plane, apart, touching };
 
-// Rigid meshes in their body frame, binned in a grid that stores each entry's plane.
+// Rigid meshes in their body frame, binned in a grid that stores each entry's plane, and the
+// surfaces met exactly (not in the grid).
 class MeshTriangles {
  public:
   MeshTriangles(const spatial::TriangleGrid& grid,
-                const std::vector<geometry::TriangleMesh>& meshes)
-      : grid_(grid), meshes_(meshes) {}
+                const std::vector<geometry::TriangleMesh>& meshes,
+                const std::vector<ExactSurface>& exact)
+      : grid_(grid), meshes_(meshes), exact_(exact) {}
+
+  // Adds the exact surfaces' contacts to cand; returns how many were tested.
+  int exact_candidates(const Vec3& x, double radius, WallCandidate* cand, int& count) const {
+    for (const ExactSurface& s : exact_)
+      if (count < kMaxWallCandidates && sphere_exact_candidate(s, x, radius, cand[count])) ++count;
+    return static_cast<int>(exact_.size());
+  }
 
   std::pair<std::size_t, std::size_t> range(const Vec3& x) const {
     return grid_.candidate_range(x);
@@ -54,6 +64,7 @@ class MeshTriangles {
  private:
   const spatial::TriangleGrid& grid_;
   const std::vector<geometry::TriangleMesh>& meshes_;
+  const std::vector<ExactSurface>& exact_;
 };
 
 // One triangle set (surface 0) over nodes that move in the frame its grid is fixed to, with the
@@ -78,6 +89,7 @@ class NodeTriangles {
                : TriangleTest::apart;
   }
   const geometry::Triangle& triangle(Index, Index triangle) const { return triangles_[triangle]; }
+  int exact_candidates(const Vec3&, double, WallCandidate*, int&) const { return 0; }
 
  private:
   const spatial::TriangleGrid& grid_;
@@ -112,6 +124,7 @@ template <class Triangles, class Slot, std::size_t kSlots, class WallOf, class E
   scan.scanned = last - first;
   std::array<WallCandidate, kMaxWallCandidates> cand;
   int nc = 0;
+  scan.tested = triangles.exact_candidates(x, radius, cand.data(), nc);
   for (std::size_t k = first; k != last; ++k) {
     WallCandidate c;
     const TriangleTest test = triangles.test(k, x, radius, c);

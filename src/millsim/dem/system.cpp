@@ -2,6 +2,8 @@
 // rest of the class is implemented by topic in the other files of dem/ (see system.hpp).
 #include "millsim/dem/system.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -34,10 +36,19 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   const double cell = std::max(2.0 * max_radius_m_ + settings_.skin_m, 1e-9);
   grid_ = spatial::CellGrid(settings_.domain_lower_m, settings_.domain_upper_m, cell);
 
+  // The exact surfaces' triangles stay out of the grid: an empty mesh keeps the others' indices.
+  std::vector<std::uint8_t> exact(walls_.size(), 0);
+  for (const ExactSurface& e : settings_.exact_surfaces) {
+    if (e.surface < 0 || static_cast<std::size_t>(e.surface) >= walls_.size())
+      throw Error(fmt::format("DEM: exact surface {} is not one of the {} walls", e.surface,
+                              walls_.size()));
+    exact[e.surface] = 1;
+  }
+  static const geometry::TriangleMesh kNoTriangles;
   std::vector<const geometry::TriangleMesh*> meshes;
-  for (const auto& w : walls_) {
-    meshes.push_back(&w);
-    wall_names_.push_back(w.name);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    meshes.push_back(exact[w] ? &kNoTriangles : &walls_[w]);
+    wall_names_.push_back(walls_[w].name);
   }
   // Wall cells of one radius: a ball looks at the triangles within reach of its own cell only.
   if (!walls_.empty())

@@ -50,6 +50,35 @@ std::vector<geometry::TriangleMesh> wall_meshes(const Scenario& s) {
   return walls;
 }
 
+// The walls of wall_meshes() the balls meet as exact shapes: the parametric shell, r = R over
+// [0, L], and the end walls, z = 0 and z = L (normals into the mill).
+std::vector<dem::ExactSurface> exact_walls(const Scenario& s,
+                                           const std::vector<geometry::TriangleMesh>& walls) {
+  std::vector<dem::ExactSurface> exact;
+  if (!s.exact_walls) return exact;
+  const double R = s.mill_radius_m(), L = s.drum.length_m;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    dem::ExactSurface e;
+    e.surface = static_cast<Index>(w);
+    e.radius_m = R;
+    if (walls[w].name == "shell") {
+      e.shape = dem::ExactShape::cylinder_inside;
+      e.z_min_m = 0.0;
+      e.z_max_m = L;
+      exact.push_back(e);
+    } else if (walls[w].name == "end_walls") {
+      e.shape = dem::ExactShape::plane;
+      e.normal = Vec3::UnitZ();
+      e.offset_m = 0.0;
+      exact.push_back(e);
+      e.normal = -Vec3::UnitZ();
+      e.offset_m = -L;
+      exact.push_back(e);
+    }
+  }
+  return exact;
+}
+
 // The small-strain moduli of an FE material as the contact laws see them.
 dem::Material contact_material(const fem::Material& m, const char* name) {
   dem::Material c;
@@ -130,6 +159,7 @@ void Simulation::build_dem() {
   dem::DemSettings settings;
   settings.dt_s = dt;
   settings.wall_merge_angle_deg = s.wall_merge_angle_deg;
+  settings.exact_surfaces = exact_walls(s, walls);
   settings.max_overlap_fraction = s.max_overlap_fraction;
   Vec3 lo(-R, -R, 0.0), hi(R, R, s.drum.length_m);
   double wall_radius = 0.0;

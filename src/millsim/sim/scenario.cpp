@@ -159,6 +159,7 @@ void read_mill(const config::Config& c, Scenario& s) {
   s.drum.length_m = c.real("mill.length_m");
   s.drum.end_walls = c.boolean("mill.end_walls");
   s.drum.max_facet_angle_deg = c.real("mill.facet_angle_deg");
+  s.exact_walls = c.string("mill.wall_contact") == "exact";
   auto& l = s.drum.lifters;
   l.count = static_cast<int>(c.integer("mill.lifters.count"));
   l.profile = c.string("mill.lifters.profile") == "trapezoidal"

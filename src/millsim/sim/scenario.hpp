@@ -96,6 +96,7 @@ struct Scenario {
 
   geometry::DrumSpec drum;
   std::filesystem::path liner_stl;  // empty: parametric
+  bool exact_walls = true;          // the balls meet the shell and end walls as exact shapes
   double liner_stl_unit_m = 1.0;
   dem::Material ball_material, liner_material;
   bool charge_enabled = true;  // false: no balls
