@@ -56,10 +56,12 @@ MeanTorque mean_torque(const std::string& wall_contact) {
   MeanTorque out;
   out.batches = batches;
   std::vector<double> means;
-  for (std::size_t k = 0; k < sum.size(); ++k) means.push_back(sum[k] / static_cast<double>(count[k]));
+  for (std::size_t k = 0; k < sum.size(); ++k)
+    means.push_back(sum[k] / static_cast<double>(count[k]));
   for (double m : means) out.mean_Nm += m / static_cast<double>(batches);
   double var = 0.0;
-  for (double m : means) var += (m - out.mean_Nm) * (m - out.mean_Nm) / static_cast<double>(batches - 1);
+  for (double m : means)
+    var += (m - out.mean_Nm) * (m - out.mean_Nm) / static_cast<double>(batches - 1);
   out.standard_error_Nm = std::sqrt(var / static_cast<double>(batches));
   return out;
 }
@@ -70,10 +72,11 @@ TEST(MillExactWalls, MeanTorqueOfExactAndFacetedWallsAgreesWithinTheStatisticalE
   const MeanTorque exact = mean_torque("exact");
   const MeanTorque facets = mean_torque("facets");
   const double se = std::hypot(exact.standard_error_Nm, facets.standard_error_Nm);
-  std::printf("[exact walls] mean torque exact %.5f ± %.5f N m, facets %.5f ± %.5f N m (%d "
-              "batches each); difference %.5f N m = %.2f standard errors\n",
-              exact.mean_Nm, exact.standard_error_Nm, facets.mean_Nm, facets.standard_error_Nm,
-              exact.batches, exact.mean_Nm - facets.mean_Nm, (exact.mean_Nm - facets.mean_Nm) / se);
+  std::printf(
+      "[exact walls] mean torque exact %.5f ± %.5f N m, facets %.5f ± %.5f N m (%d "
+      "batches each); difference %.5f N m = %.2f standard errors\n",
+      exact.mean_Nm, exact.standard_error_Nm, facets.mean_Nm, facets.standard_error_Nm,
+      exact.batches, exact.mean_Nm - facets.mean_Nm, (exact.mean_Nm - facets.mean_Nm) / se);
   ASSERT_GE(exact.batches, 6);
   ASSERT_GT(exact.mean_Nm, 0.0) << "the charge must load the drive";
   // The standard error must be a real one: not zero, and small against the mean.
