@@ -34,7 +34,7 @@ inline bool sphere_exact_candidate(const ExactSurface& s, const Vec3& x, double 
   out.surface = s.surface;
   if (s.shape == ExactShape::cylinder_inside) {
     if (x.z() < s.z_min_m || x.z() > s.z_max_m) return false;
-    const double rho = std::hypot(x.x(), x.y());
+    const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
     const double gap = s.radius_m - rho;  // centre to the shell, along the radius
     if (gap >= radius || gap <= 0.0) return false;
     const Vec3 inward(-x.x() / rho, -x.y() / rho, 0.0);
@@ -46,7 +46,8 @@ inline bool sphere_exact_candidate(const ExactSurface& s, const Vec3& x, double 
   const double d = s.normal.dot(x) - s.offset_m;
   if (d >= radius || d <= 0.0) return false;
   out.point = x - d * s.normal;
-  if (std::hypot(out.point.x(), out.point.y()) > s.radius_m) return false;
+  if (out.point.x() * out.point.x() + out.point.y() * out.point.y() > s.radius_m * s.radius_m)
+    return false;
   out.normal = s.normal;
   out.overlap_m = radius - d;
   return true;

@@ -28,10 +28,11 @@ enum class TriangleTest { beyond_plane, apart, touching };
 // surfaces met exactly (not in the grid).
 class MeshTriangles {
  public:
+  // free_radius_m: no triangle comes nearer the axis than this.
   MeshTriangles(const spatial::TriangleGrid& grid,
                 const std::vector<geometry::TriangleMesh>& meshes,
-                const std::vector<ExactSurface>& exact)
-      : grid_(grid), meshes_(meshes), exact_(exact) {}
+                const std::vector<ExactSurface>& exact, double free_radius_m)
+      : grid_(grid), meshes_(meshes), exact_(exact), free_radius_m_(free_radius_m) {}
 
   // Adds the exact surfaces' contacts to cand; returns how many were tested.
   int exact_candidates(const Vec3& x, double radius, WallCandidate* cand, int& count) const {
@@ -40,7 +41,11 @@ class MeshTriangles {
     return static_cast<int>(exact_.size());
   }
 
-  std::pair<std::size_t, std::size_t> range(const Vec3& x) const {
+  std::pair<std::size_t, std::size_t> range(const Vec3& x, double radius) const {
+    // A sphere within the triangle-free core round the axis touches no triangle.
+    if (x.x() * x.x() + x.y() * x.y() < (free_radius_m_ - radius) * (free_radius_m_ - radius) &&
+        radius < free_radius_m_)
+      return {0, 0};
     return grid_.candidate_range(x);
   }
   TriangleTest test(std::size_t k, const Vec3& x, double radius, WallCandidate& out) const {
@@ -65,6 +70,7 @@ class MeshTriangles {
   const spatial::TriangleGrid& grid_;
   const std::vector<geometry::TriangleMesh>& meshes_;
   const std::vector<ExactSurface>& exact_;
+  double free_radius_m_;
 };
 
 // One triangle set (surface 0) over nodes that move in the frame its grid is fixed to, with the
@@ -75,7 +81,7 @@ class NodeTriangles {
                 const std::vector<Vec3>& nodes_m, const std::vector<Vec3>& normals)
       : grid_(grid), triangles_(triangles), nodes_(nodes_m), normals_(normals) {}
 
-  std::pair<std::size_t, std::size_t> range(const Vec3& x) const {
+  std::pair<std::size_t, std::size_t> range(const Vec3& x, double) const {
     return grid_.candidate_range(x);
   }
   TriangleTest test(std::size_t k, const Vec3& x, double radius, WallCandidate& out) const {
@@ -120,7 +126,7 @@ template <class Triangles, class Slot, std::size_t kSlots, class WallOf, class E
     WallOf&& wall_of, Evaluate&& evaluate, double& dissipated_tangential_J,
     double& dissipated_rolling_J) {
   SurfaceScan scan;
-  const auto [first, last] = triangles.range(x);
+  const auto [first, last] = triangles.range(x, radius);
   scan.scanned = last - first;
   std::array<WallCandidate, kMaxWallCandidates> cand;
   int nc = 0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "millsim/core/constants.hpp"
@@ -17,6 +18,26 @@ namespace millsim::dem {
 namespace {
 
 constexpr double kSkinFractionOfRadius = 0.1;
+
+// The distance from the z axis to the triangle (a, b, c): from the origin to its projection on
+// the xy plane, 0 when the projection holds the origin.
+double distance_to_axis_m(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Eigen::Vector2d p[3] = {a.head<2>(), b.head<2>(), c.head<2>()};
+  double d = std::numeric_limits<double>::infinity();
+  int positive = 0, negative = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d& u = p[k];
+    const Eigen::Vector2d& v = p[(k + 1) % 3];
+    const Eigen::Vector2d e = v - u;
+    const double len2 = e.squaredNorm();
+    const double s = len2 > 0.0 ? std::clamp(-u.dot(e) / len2, 0.0, 1.0) : 0.0;
+    d = std::min(d, (u + s * e).norm());
+    const double side = u.x() * e.y() - u.y() * e.x();  // origin's side of the edge
+    positive += side > 0.0;
+    negative += side < 0.0;
+  }
+  return (positive == 0 || negative == 0) ? 0.0 : d;
+}
 
 }  // namespace
 
@@ -53,6 +74,12 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   // Wall cells of one radius: a ball looks at the triangles within reach of its own cell only.
   if (!walls_.empty())
     wall_grid_ = spatial::TriangleGrid(meshes, max_radius_m_, std::max(max_radius_m_, 1e-9));
+  triangle_free_radius_m_ = std::numeric_limits<double>::infinity();
+  for (const auto* m : meshes)
+    for (const auto& t : m->triangles)
+      triangle_free_radius_m_ =
+          std::min(triangle_free_radius_m_,
+                   distance_to_axis_m(m->nodes_m[t[0]], m->nodes_m[t[1]], m->nodes_m[t[2]]));
   wall_loads_.assign(walls_.size(), WallLoad{});
 
   for (int buf = 0; buf < 2; ++buf) {

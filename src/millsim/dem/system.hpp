@@ -149,6 +149,8 @@ class DemSystem {
   // Verlet list in CSR form: partners j > i of ball i are partner_[start_[i] .. start_[i+1]).
   spatial::CellGrid grid_;
   spatial::TriangleGrid wall_grid_;
+  // No triangle of the grid comes nearer the axis than this: a ball within it skips the grid.
+  double triangle_free_radius_m_ = 0.0;
   std::vector<Index> start_, partner_;
   std::vector<ContactHistory> pair_history_;
   std::vector<Index> reverse_start_, reverse_pair_;  // pairs in which ball b is the partner j
