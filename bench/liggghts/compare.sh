@@ -8,7 +8,9 @@
 #   1. millsim_export_liggghts export: settle the scenario to EXPORT_TIME (the charge at rest, the
 #      ramp, steady rotation) and write STL meshes, balls.data and params.liggghts.
 #   2. millsim at 1 thread and LIGGGHTS serial (1 MPI rank), back to back, each RUN_TIME seconds
-#      from the exported state.
+#      from the exported state. LIGGGHTS meets the flat end walls as coarse fans (end_walls_fan,
+#      FAN_TRIANGLES each: how its users mesh a disc; the fair comparison) and, with FINE=1, once
+#      more as millsim's ring mesh (liggghts_fine_np*).
 #   3. With PARALLEL=1: millsim at 2 threads and LIGGGHTS on 2 MPI ranks, PARALLEL_RUN_TIME each.
 #   4. With REPEATS=N: N more short pairs (REPEAT_RUN_TIME) at 1 and, with PARALLEL=1, 2 cores,
 #      alternating the codes, for throughput ratios less at the mercy of other load on the machine.
@@ -19,7 +21,7 @@
 #   EXPORT_TIME [scenario's analysis.settling_time_s, 1.5 s]   RUN_TIME [2.1 s: 2 revolutions]
 #   SKIP_TIME [0.02 s, excluded after the export]   SAMPLE_STEPS [100]
 #   SETTLE_THREADS [1]   PARALLEL [1]   PARALLEL_RUN_TIME [0.3 s]
-#   REPEATS [0]   REPEAT_RUN_TIME [0.3 s]
+#   REPEATS [0]   REPEAT_RUN_TIME [0.3 s]   FAN_TRIANGLES [24]   FINE [1]
 #   REUSE_EXPORT [0]: 1 keeps an existing export in OUT_DIR (same CASE and SETS!)
 #   MAIN [1]: 0 skips steps 2 and 3 (with REUSE_EXPORT=1: only the repeats and the report)
 #   BUILD_DIR [build/release]   LIGGGHTS [liggghts]   MPIRUN [mpirun]
@@ -45,6 +47,8 @@ PARALLEL_RUN_TIME=${PARALLEL_RUN_TIME:-0.3}
 REPEATS=${REPEATS:-0}
 REPEAT_RUN_TIME=${REPEAT_RUN_TIME:-0.3}
 REUSE_EXPORT=${REUSE_EXPORT:-0}
+FAN_TRIANGLES=${FAN_TRIANGLES:-24}
+FINE=${FINE:-1}
 MAIN=${MAIN:-1}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build/release}
 LIGGGHTS=${LIGGGHTS:-liggghts}
@@ -77,7 +81,7 @@ else
   echo "== export: settle $(basename "$CASE") (SETTLE_THREADS=$SETTLE_THREADS)"
   "$EXPORTER" export "$CASE" --out "$OUT" "${set_args[@]}" \
     ${EXPORT_TIME:+--export-time "$EXPORT_TIME"} --run-time "$RUN_TIME" \
-    --sample-steps "$SAMPLE_STEPS" --threads "$SETTLE_THREADS"
+    --sample-steps "$SAMPLE_STEPS" --threads "$SETTLE_THREADS" --fan-triangles "$FAN_TRIANGLES"
 fi
 steps_for() { "$PY" -c "import json,sys; i=json.load(open('$OUT/export.json')); print(round($1/i['dt_s']))"; }
 
@@ -87,8 +91,10 @@ run_millsim() {  # threads steps [folder]
   "$EXPORTER" run "$OUT" --threads "$1" --steps "$2" --out "$dir"
   note_load "${dir#"$OUT"}/millsim_t$1 end"
 }
-run_liggghts() {  # ranks steps [folder]
+run_liggghts() {  # ranks steps [folder [end-wall mesh: end_walls_fan | end_walls]]
+  local walls=${4:-end_walls_fan}
   local dir=${3:-$OUT}/liggghts_np$1
+  [[ "$walls" == end_walls ]] && dir=${3:-$OUT}/liggghts_fine_np$1
   mkdir -p "$dir"
   local launch=("$LIGGGHTS")
   if (($1 > 1)); then
@@ -97,7 +103,7 @@ run_liggghts() {  # ranks steps [folder]
   note_load "${dir#"$OUT"} start"
   # shellcheck disable=SC2086  # LIGGGHTS_ARGS is a list of words
   /usr/bin/time -f "%e %U %S" -o "$dir/time.txt" "${launch[@]}" -in "$HERE/mill.in" \
-    -var dir "$OUT" -var out "$dir" -var steps "$2" $LIGGGHTS_ARGS \
+    -var dir "$OUT" -var out "$dir" -var steps "$2" -var end_walls "$walls" $LIGGGHTS_ARGS \
     -log "$dir/log.liggghts" >"$dir/screen.txt" 2>&1 ||
     die "LIGGGHTS failed, see $dir/screen.txt"
   note_load "${dir#"$OUT"} end"
@@ -109,12 +115,14 @@ if [[ "$MAIN" == "1" ]]; then
   echo "== 1 core: millsim 1 thread, then LIGGGHTS serial, $steps steps each ($RUN_TIME s)"
   run_millsim 1 "$steps"
   run_liggghts 1 "$steps"
+  [[ "$FINE" == "1" ]] && run_liggghts 1 "$steps" "$OUT" end_walls
 
   if [[ "$PARALLEL" == "1" ]]; then
     psteps=$(steps_for "$PARALLEL_RUN_TIME")
     echo "== 2 cores: millsim 2 threads, then LIGGGHTS on 2 MPI ranks, $psteps steps each"
     run_millsim 2 "$psteps"
     run_liggghts 2 "$psteps"
+    [[ "$FINE" == "1" ]] && run_liggghts 2 "$psteps" "$OUT" end_walls
   fi
 fi
 

@@ -71,15 +71,44 @@ std::string num(double v) {
   return fmt::format("{}", v);
 }
 
-void write_meshes(const millsim::dem::DemSystem& dem, double angle_rad, const fs::path& dir,
+// The flat end walls as a LIGGGHTS user would mesh them: at z = 0 and z = L, each a fan of
+// `count` triangles from the axis to a rim circumscribing the mill's circle (so the fan covers
+// every point a ball can touch), normals into the mill.
+millsim::geometry::TriangleMesh end_wall_fans(double radius_m, double length_m, int count) {
+  millsim::geometry::TriangleMesh m;
+  m.name = "end_walls_fan";
+  const double rim = radius_m / std::cos(millsim::kPi / count);
+  for (const double z : {0.0, length_m}) {
+    const auto centre = static_cast<millsim::Index>(m.nodes_m.size());
+    m.nodes_m.emplace_back(0.0, 0.0, z);
+    for (int k = 0; k < count; ++k) {
+      const double phi = 2.0 * millsim::kPi * k / count;
+      m.nodes_m.emplace_back(rim * std::cos(phi), rim * std::sin(phi), z);
+    }
+    for (int k = 0; k < count; ++k) {
+      const millsim::Index a = centre + 1 + k, b = centre + 1 + (k + 1) % count;
+      // (b − a) × (c − a) along +z at z = 0 and along −z at z = L.
+      if (z == 0.0)
+        m.triangles.push_back({centre, a, b});
+      else
+        m.triangles.push_back({centre, b, a});
+    }
+  }
+  return m;
+}
+
+void write_meshes(const millsim::dem::DemSystem& dem, const millsim::sim::Scenario& scenario,
+                  double angle_rad, int fan_triangles, const fs::path& dir,
                   std::vector<std::string>& names) {
   const millsim::Mat3 rot = millsim::rotation_z(angle_rad);
-  for (const auto& body : dem.walls_body_frame()) {
-    millsim::geometry::TriangleMesh lab = body;
+  auto write = [&](millsim::geometry::TriangleMesh lab) {
     for (Vec3& p : lab.nodes_m) p = rot * p;
-    millsim::geometry::write_stl_ascii(lab, dir / (body.name + ".stl"));
-    names.push_back(body.name);
-  }
+    millsim::geometry::write_stl_ascii(lab, dir / (lab.name + ".stl"));
+    names.push_back(lab.name);
+  };
+  for (const auto& body : dem.walls_body_frame()) write(body);
+  if (scenario.drum.end_walls)
+    write(end_wall_fans(scenario.mill_radius_m(), scenario.drum.length_m, fan_triangles));
 }
 
 void write_data_file(const millsim::dem::DemSystem& dem, const fs::path& path, double time_s) {
@@ -194,6 +223,7 @@ struct ExportOptions {
   double run_time_s = 2.0;
   int sample_steps = 100;
   int threads = 0;
+  int fan_triangles = 24;  // per end wall in end_walls_fan.stl
 };
 
 void write_params(const ExportOptions& o, const millsim::sim::Simulation& sim,
@@ -291,7 +321,7 @@ int export_state(const ExportOptions& o) {
   const double dt = mill.dem().dt_s();
   const long long run_steps = std::llround(o.run_time_s / dt);
   std::vector<std::string> meshes;
-  write_meshes(mill.dem(), mill.angle_rad(), o.out_dir, meshes);
+  write_meshes(mill.dem(), sim.scenario(), mill.angle_rad(), o.fan_triangles, o.out_dir, meshes);
   write_data_file(mill.dem(), o.out_dir / "balls.data", mill.time_s());
   write_params(o, sim, mill, run_steps, meshes, o.out_dir / "params.liggghts");
 
@@ -422,6 +452,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   exp->add_option("--sample-steps", e.sample_steps, "Steps per torque block mean")
       ->capture_default_str();
+  exp->add_option("--fan-triangles", e.fan_triangles,
+                  "Triangles per end wall in end_walls_fan.stl (the coarse mesh for LIGGGHTS)")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 100000));
   exp->add_option("--threads", e.threads,
                   "Threads for the run up to the export time (0: OpenMP default)");
 

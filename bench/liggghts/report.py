@@ -90,10 +90,10 @@ def main():
         key = f"millsim_t{r['threads']}"
         timing[key] = r
         series[key] = load_millsim(os.path.join(d, r["torque_file"]))
-    for folder in sorted(glob.glob(os.path.join(d, "liggghts_np*"))):
+    for folder in sorted(glob.glob(os.path.join(d, "liggghts_*np*"))):
         if not os.path.exists(os.path.join(folder, "liggghts_torque.txt")):
             continue
-        key = "liggghts_" + os.path.basename(folder).split("_")[-1]
+        key = os.path.basename(folder)
         timing[key] = liggghts_timing(folder, balls)
         series[key] = load_liggghts(os.path.join(folder, "liggghts_torque.txt"), t_exp, dt)
     if "millsim_t1" not in series or "liggghts_np1" not in series:
@@ -108,7 +108,7 @@ def main():
         print(f"report.py: only {t_end - t0:.3f} s after the skip, less than one revolution "
               f"({period:.3f} s): torques are averaged over the whole series, not whole revolutions",
               file=sys.stderr)
-    for key in ("millsim_t1", "liggghts_np1"):
+    for key in [k for k in ("millsim_t1", "liggghts_np1", "liggghts_fine_np1") if k in series]:
         t, tq = series[key]
         if n_rev >= 1:
             result["torque"][key] = window_stats(t, tq, t0, period, n_rev, block_s)
@@ -118,7 +118,10 @@ def main():
 
     tm, tl = result["torque"]["millsim_t1"]["mean_Nm"], result["torque"]["liggghts_np1"]["mean_Nm"]
     result["torque_ratio_millsim_over_liggghts"] = tm / tl
-    pairs = [("millsim_t1", "liggghts_np1"), ("millsim_t2", "liggghts_np2")]
+    # liggghts_np*: the end walls as coarse fans (the fair comparison); liggghts_fine_np*: as
+    # millsim's ring mesh.
+    pairs = [("millsim_t1", "liggghts_np1"), ("millsim_t2", "liggghts_np2"),
+             ("millsim_t1", "liggghts_fine_np1"), ("millsim_t2", "liggghts_fine_np2")]
     result["throughput_ratio"] = {
         f"{m}/{l}": timing[m]["ball_steps_per_s"] / timing[l]["ball_steps_per_s"]
         for m, l in pairs if m in timing and l in timing}
@@ -127,13 +130,13 @@ def main():
           f"{60.0 / period:.2f} rpm (T = {period:.4f} s)")
     print(f"Torque window: [{t0:.4f}, {t0 + max(n_rev, 0) * period:.4f}] s = {n_rev} whole revolution(s), "
           f"block means over {info['sample_steps']} steps")
-    for key in ("millsim_t1", "liggghts_np1"):
+    for key in result["torque"]:
         s = result["torque"][key]
         extra = ""
         if "per_revolution_Nm" in s:
             extra = (f"  (std of blocks {s['std_Nm']:.2f}, s.e. {s['stderr_Nm']:.2f}; per revolution "
                      + ", ".join(f"{v:.2f}" for v in s["per_revolution_Nm"]) + ")")
-        print(f"  mean drive torque {key:13s} {s['mean_Nm']:8.3f} N m{extra}")
+        print(f"  mean drive torque {key:17s} {s['mean_Nm']:8.3f} N m{extra}")
     print(f"  ratio millsim / LIGGGHTS  {tm / tl:.4f}  ({100.0 * (tm / tl - 1.0):+.2f} %)")
     print("Throughput (ball-steps per second of wall time, timed loop only):")
     for key, r in timing.items():
@@ -141,7 +144,7 @@ def main():
         unit = "thread(s)" if key.startswith("millsim") else "MPI rank(s)"
         cpu = r.get("cpu_time_s", r.get("process_cpu_s"))
         cpu_txt = f", {cpu:.0f} s CPU" if cpu is not None else ""
-        print(f"  {key:13s} {cores} {unit:11s} {r['steps']:8d} steps in {r['wall_time_s']:8.1f} s"
+        print(f"  {key:17s} {cores} {unit:11s} {r['steps']:8d} steps in {r['wall_time_s']:8.1f} s"
               f"{cpu_txt}: {r['ball_steps_per_s']:.4g} ball-steps/s")
     for k, v in result["throughput_ratio"].items():
         m, l = (timing[x] for x in k.split("/"))
