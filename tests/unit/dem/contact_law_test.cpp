@@ -3,6 +3,7 @@
 // first-order perturbation), the Hertz and linear elastic forces, Mindlin's tangential stiffness,
 // the Coulomb limit and the EPSD rolling limit.
 #include "millsim/dem/contact_law.hpp"
+#include "../../support/steel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -146,14 +147,7 @@ TEST(DampingForRestitution, HertzLawMatchesFirstOrderPerturbation) {
 // ---------------------------------------------------------------------------------------------
 // Forces of one contact.
 
-Material steel() {
-  Material m;
-  m.name = "steel";
-  m.youngs_modulus_Pa = 2.0e11;
-  m.poisson_ratio = 0.3;
-  m.density_kg_m3 = 7800.0;
-  return m;
-}
+using millsim::test::steel;
 
 constexpr double kRadius_m = 0.01;
 constexpr double kMass_kg = 0.0327;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../../support/steel.hpp"
 #include "millsim/core/constants.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/dem/system.hpp"
@@ -16,6 +17,7 @@ namespace {
 using millsim::kPi;
 using millsim::Vec3;
 using millsim::geometry::TriangleMesh;
+using millsim::test::steel;
 using namespace millsim::dem;
 
 constexpr double kRadius_m = 0.01;
@@ -25,19 +27,8 @@ constexpr double kHalfSize_m = 0.05;
 // ~1e-16 R / δ ~ 1e-13 of it; 1e-9 on the force leaves room for any summation order.
 constexpr double kTolerance = 1e-9;
 
-Material steel() {
-  Material m;
-  m.name = "steel";
-  m.youngs_modulus_Pa = 2.0e11;
-  m.poisson_ratio = 0.3;
-  m.density_kg_m3 = 7800.0;
-  return m;
-}
-
-// F = (4/3) E* √R δ^{3/2}, E* = E / (2 (1 - ν²)) for two steel bodies (Johnson 1985, eq. 4.22).
 double hertz_force_N(double overlap_m) {
-  const double E_star = 2.0e11 / (2.0 * (1.0 - 0.09));
-  return 4.0 / 3.0 * E_star * std::sqrt(kRadius_m) * std::pow(overlap_m, 1.5);
+  return millsim::test::steel_on_wall_hertz_force_N(kRadius_m, overlap_m);
 }
 
 // All meshes lie in the plane y = 0 with (b-a)x(c-a) along +y.
