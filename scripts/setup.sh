@@ -14,7 +14,7 @@ packages=(
   clang-14 libclang-rt-14-dev libomp-14-dev llvm-14
 )
 if [[ "${MILLSIM_WITH_PEERS:-0}" == "1" ]]; then
-  packages+=(liggghts calculix-ccx python3-pysph)  # bench/liggghts, bench/calculix, bench/pysph
+  packages+=(liggghts calculix-ccx python3-pysph time)  # bench/liggghts (GNU time too), bench/calculix, bench/pysph
 fi
 missing=()
 for p in "${packages[@]}"; do
