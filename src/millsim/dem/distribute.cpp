@@ -193,7 +193,6 @@ void DemSystem::redistribute(bool rebuild) {
   }
   balls_ = std::move(nb);
   resize_per_ball(m);
-  unsound_.assign(m, 0);
 
   const auto local_of = [&](Index g) {
     const auto at = std::lower_bound(gid_.begin(), gid_.end(), g);

@@ -1,109 +1,113 @@
 // DemSystem's step: velocity Verlet (half kick, drift, force evaluation, half kick), the force
-// evaluation with its fixed-order gather and reductions, the thread split by cost, and the booking
-// of the contacts' dissipation with the full-step velocities.
+// evaluation with its fixed-order gather and block totals, the split of the blocks over the
+// threads by cost, and the booking of the contacts' dissipation with the full-step velocities.
+// The force evaluation, the gather and the booking run on one thread team (three phases).
 #include "millsim/dem/system.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "millsim/core/parallel.hpp"
+#include "millsim/dem/block_totals.hpp"
 #include "millsim/dem/load_balance.hpp"
 
 namespace millsim::dem {
 
+std::pair<std::size_t, std::size_t> DemSystem::block_balls(std::size_t block) const {
+  const std::size_t first = block * kBlockBalls;
+  return {first, std::min(balls_.size(), first + kBlockBalls)};
+}
+
 void DemSystem::split_threads() {
   // From the last evaluation's contacts and wall scans (a ball new to this rank has none yet).
   const std::size_t n = balls_.size();
-  ball_cost_.resize(n);
+  const std::size_t blocks = (n + kBlockBalls - 1) / kBlockBalls;
+  block_cost_.assign(blocks, 0.0F);
   for (std::size_t b = 0; b < n; ++b) {
     const auto list =
         static_cast<float>(start_[b + 1] - start_[b] + reverse_start_[b + 1] - reverse_start_[b]);
-    ball_cost_[b] = kCostBall + list +
-                    kCostContact * static_cast<float>(pair_active_count_[b].active) + wall_cost_[b];
+    block_cost_[b / kBlockBalls] +=
+        kCostBall + list + kCostContact * static_cast<float>(pair_active_count_[b].active) +
+        wall_cost_[b];
   }
-  thread_split_ = balanced_split(ball_cost_, thread_count());
+  thread_split_ = balanced_split(block_cost_, thread_count());
   split_rebuild_ = rebuilds_;
+  block_totals_.resize(blocks);
 }
 
-void DemSystem::compute_forces(bool final_kick) {
+void DemSystem::ensure_split(bool renew) {
+  // Renewed every kSplitInterval steps and after a rebuild; made whenever it does not fit.
   const std::size_t n = balls_.size();
-  wall_buffer_ ^= 1;
   pair_active_count_.resize(n);
   wall_cost_.resize(n, 0.0F);
-  if (thread_split_.size() != static_cast<std::size_t>(thread_count()) + 1 ||
-      thread_split_.back() != n || steps_ % kSplitInterval == 0 || split_rebuild_ != rebuilds_)
+  const std::size_t blocks = (n + kBlockBalls - 1) / kBlockBalls;
+  const bool fits = thread_split_.size() == static_cast<std::size_t>(thread_count()) + 1 &&
+                    thread_split_.back() == blocks && block_totals_.size() == blocks;
+  if (!fits || (renew && (steps_ % kSplitInterval == 0 || split_rebuild_ != rebuilds_)))
     split_threads();
-  parallel_for_split(thread_split_, [&](std::size_t b) {
-    overlap_ratio_[b] = 0.0;
-    contact_omega2_[b] = 0.0;
-    pair_forces(b);
-    if (owned_[b]) {
-      wall_forces(b);
-    } else {  // a ghost: its owner evaluates its walls
-      wall_slot_count_[wall_buffer_][b] = 0;
-      wall_drive_torque_[b] = wall_power_[b] = wall_elastic_[b] = 0.0;
-    }
-  });
+}
 
-  // Gather per ball in a fixed order: forward pairs, reverse pairs, walls, gravity.
-  unsound_.resize(n);
-  const Vec3 g = settings_.gravity_m_s2;
-  const double half_dt = 0.5 * settings_.dt_s;
-  parallel_for_split(thread_split_, [&](std::size_t b) {
-    if (!owned_[b]) {
-      unsound_[b] = 0;  // a ghost's state is its owner's to integrate and check
-      return;
+void DemSystem::compute_forces(bool final_kick, bool book) {
+  wall_buffer_ ^= 1;
+  ensure_split(/*renew=*/true);
+  const auto forces = [&](std::size_t block) {
+    const auto [first, last] = block_balls(block);
+    for (std::size_t b = first; b < last; ++b) {
+      overlap_ratio_[b] = 0.0;
+      contact_omega2_[b] = 0.0;
+      pair_forces(b);
+      if (owned_[b]) {
+        wall_forces(b);
+      } else {  // a ghost: its owner evaluates its walls
+        wall_slot_count_[wall_buffer_][b] = 0;
+        wall_drive_torque_[b] = wall_power_[b] = wall_elastic_[b] = 0.0;
+      }
     }
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (Index k = start_[b]; k < start_[b + 1]; ++k) {
-      f += pair_force_[k];
-      t += pair_torque_i_[k];
+  };
+  // Gather per ball in a fixed order (forward pairs, reverse pairs, walls, gravity), then the
+  // block's totals.
+  const auto gather = [&](std::size_t block) {
+    const auto [first, last] = block_balls(block);
+    BlockTotals& totals = block_totals_[block];
+    totals.unsound = false;
+    for (std::size_t b = first; b < last; ++b) {
+      if (!owned_[b]) continue;  // a ghost's state is its owner's to integrate and check
+      gather_ball(b, final_kick);
+      totals.unsound = totals.unsound || !ball_is_sound(b);  // check_state's screen
     }
-    for (Index r = reverse_start_[b]; r < reverse_start_[b + 1]; ++r) {
-      const Index k = reverse_pair_[r];
-      f -= pair_force_[k];
-      t += pair_torque_j_[k];
-    }
-    balls_.force_N[b] = f + wall_force_[b] + external_force_N_[b] + balls_.mass_kg[b] * g;
-    balls_.torque_Nm[b] = t + wall_torque_[b] + external_torque_Nm_[b];
-    if (final_kick) {  // second half kick of velocity Verlet, fused into the same loop
-      balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
-      balls_.omega_rad_s[b] += half_dt / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
-    }
-    unsound_[b] = ball_is_sound(b) ? 0 : 1;  // check_state's screen, in the same pass
-  });
+    sum_block(block);
+  };
+  const auto dissipation = [&](std::size_t block) {
+    const auto [first, last] = block_balls(block);
+    for (std::size_t b = first; b < last; ++b) book_ball_dissipation(b);
+  };
+  if (book)
+    parallel_for_split_phases(thread_split_, forces, gather, dissipation);
+  else
+    parallel_for_split_phases(thread_split_, forces, gather);
 
-  // Serial reductions over balls, in ball order: deterministic for any thread count.
+  // The step's totals: the blocks' in block order, deterministic for any thread count.
   double torque = 0.0, power = 0.0;
-  std::size_t wall_contacts = 0;
+  std::size_t wall_contacts = 0, pair_contacts = 0;
+  bool unsound = false;
   for (auto& load : wall_loads_) load = WallLoad{};
-  const std::size_t n_surf = walls_.size();
-  for (std::size_t b = 0; b < n; ++b) {
-    torque += wall_drive_torque_[b];
-    power += wall_power_[b];
-    wall_contacts += wall_slot_count_[wall_buffer_][b];
-    if (wall_slot_count_[wall_buffer_][b] == 0) continue;
-    for (std::size_t s = 0; s < n_surf; ++s) {
-      wall_loads_[s].torque_z_Nm += wall_surface_torque_[b * n_surf + s];
-      wall_loads_[s].force_N += wall_surface_force_[b * n_surf + s];
-    }
-  }
-  // Pairs are booked by ball i (the lower global number): a pair across a cut counts once.
-  // pair_forces counted each ball's active pairs and flagged a new impact among them.
-  std::size_t pair_contacts = 0;
   pair_impacts_J_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!owned_[i]) continue;
-    pair_contacts += pair_active_count_[i].active;
-    if (!pair_active_count_[i].impact) continue;
-    for (Index k = start_[i]; k < start_[i + 1]; ++k)
-      if (pair_impact_J_[k] > 0.0) pair_impacts_J_.push_back(pair_impact_J_[k]);
-  }
   wall_impacts_J_.clear();
-  for (std::size_t b = 0; b < n; ++b)
-    for (int c = 0; c < wall_slot_count_[wall_buffer_][b]; ++c)
-      if (wall_slots_[wall_buffer_][b][c].impact_J > 0.0)
-        wall_impacts_J_.push_back(wall_slots_[wall_buffer_][b][c].impact_J);
+  for (const BlockTotals& totals : block_totals_) {
+    torque += totals.drive_torque_Nm;
+    power += totals.drive_power_W;
+    wall_contacts += totals.wall_contacts;
+    pair_contacts += totals.pair_contacts;
+    unsound = unsound || totals.unsound;
+    for (std::size_t s = 0; s < wall_loads_.size(); ++s) {
+      wall_loads_[s].torque_z_Nm += totals.wall_loads[s].torque_z_Nm;
+      wall_loads_[s].force_N += totals.wall_loads[s].force_N;
+    }
+    pair_impacts_J_.insert(pair_impacts_J_.end(), totals.pair_impacts_J.begin(),
+                           totals.pair_impacts_J.end());
+    wall_impacts_J_.insert(wall_impacts_J_.end(), totals.wall_impacts_J.begin(),
+                           totals.wall_impacts_J.end());
+  }
   if (comm_) {
     std::vector<double>& sums = reduce_buffer_;  // kept: no allocation per step
     sums.assign(
@@ -117,7 +121,7 @@ void DemSystem::compute_forces(bool final_kick) {
     power = sums[1];
     wall_contacts = static_cast<std::size_t>(sums[2]);
     pair_contacts = static_cast<std::size_t>(sums[3]);
-    for (std::size_t s = 0; s < n_surf; ++s) {
+    for (std::size_t s = 0; s < wall_loads_.size(); ++s) {
       wall_loads_[s].torque_z_Nm = sums[4 + 4 * s];
       wall_loads_[s].force_N = Vec3(sums[5 + 4 * s], sums[6 + 4 * s], sums[7 + 4 * s]);
     }
@@ -126,8 +130,62 @@ void DemSystem::compute_forces(bool final_kick) {
   drive_work_J_ += power * settings_.dt_s * (steps_ > 0 ? 1.0 : 0.0);
   pair_contacts_ = pair_contacts;
   wall_contacts_ = wall_contacts;
-  // A ball that failed the screen: the diagnosis names the failure.
-  if (std::find(unsound_.begin(), unsound_.end(), std::uint8_t{1}) != unsound_.end()) check_state();
+  if (unsound) check_state();  // a ball failed the screen: the diagnosis names the failure
+}
+
+void DemSystem::gather_ball(std::size_t b, bool final_kick) {
+  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+  for (Index k = start_[b]; k < start_[b + 1]; ++k) {
+    f += pair_force_[k];
+    t += pair_torque_i_[k];
+  }
+  for (Index r = reverse_start_[b]; r < reverse_start_[b + 1]; ++r) {
+    const Index k = reverse_pair_[r];
+    f -= pair_force_[k];
+    t += pair_torque_j_[k];
+  }
+  balls_.force_N[b] =
+      f + wall_force_[b] + external_force_N_[b] + balls_.mass_kg[b] * settings_.gravity_m_s2;
+  balls_.torque_Nm[b] = t + wall_torque_[b] + external_torque_Nm_[b];
+  if (final_kick) {  // second half kick of velocity Verlet, fused into the same loop
+    const double half_dt = 0.5 * settings_.dt_s;
+    balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
+    balls_.omega_rad_s[b] += half_dt / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
+  }
+}
+
+void DemSystem::sum_block(std::size_t block) {
+  // In ball order, as one serial pass over all balls would, but per block.
+  const auto [first, last] = block_balls(block);
+  BlockTotals& totals = block_totals_[block];
+  const std::size_t n_surf = walls_.size();
+  totals.drive_torque_Nm = totals.drive_power_W = 0.0;
+  totals.wall_contacts = totals.pair_contacts = 0;
+  totals.wall_loads.assign(n_surf, WallLoad{});
+  totals.pair_impacts_J.clear();
+  totals.wall_impacts_J.clear();
+  const auto& slots = wall_slots_[wall_buffer_];
+  const auto& slot_count = wall_slot_count_[wall_buffer_];
+  for (std::size_t b = first; b < last; ++b) {
+    totals.drive_torque_Nm += wall_drive_torque_[b];
+    totals.drive_power_W += wall_power_[b];
+    totals.wall_contacts += slot_count[b];
+    for (int c = 0; c < slot_count[b]; ++c)
+      if (slots[b][c].impact_J > 0.0) totals.wall_impacts_J.push_back(slots[b][c].impact_J);
+    if (slot_count[b] > 0) {
+      for (std::size_t s = 0; s < n_surf; ++s) {
+        totals.wall_loads[s].torque_z_Nm += wall_surface_torque_[b * n_surf + s];
+        totals.wall_loads[s].force_N += wall_surface_force_[b * n_surf + s];
+      }
+    }
+    // Pairs are booked by ball i (the lower global number): a pair across a cut counts once.
+    // pair_forces counted each ball's active pairs and flagged a new impact among them.
+    if (!owned_[b]) continue;
+    totals.pair_contacts += pair_active_count_[b].active;
+    if (!pair_active_count_[b].impact) continue;
+    for (Index k = start_[b]; k < start_[b + 1]; ++k)
+      if (pair_impact_J_[k] > 0.0) totals.pair_impacts_J.push_back(pair_impact_J_[k]);
+  }
 }
 
 void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
@@ -138,24 +196,33 @@ void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
 void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
   const double dt = settings_.dt_s;
   const double half = 0.5 * dt;
-  const std::size_t n = balls_.size();
-  // Velocity Verlet: first half kick and drift.
-  parallel_for(n, [&](std::size_t b) {
-    if (!owned_[b]) return;  // ghosts move with their owners (update_ghosts)
-    balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
-    balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
-    balls_.position_m[b] += dt * balls_.velocity_m_s[b];
+  // Velocity Verlet: first half kick and drift, with each block's largest move since the list
+  // was built.
+  ensure_split(/*renew=*/false);
+  parallel_for_split(thread_split_, [&](std::size_t block) {
+    const auto [first, last] = block_balls(block);
+    double max_disp2 = 0.0;
+    bool finite = true;
+    for (std::size_t b = first; b < last; ++b) {
+      if (!owned_[b]) continue;  // ghosts move with their owners (update_ghosts)
+      balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
+      balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
+      balls_.position_m[b] += dt * balls_.velocity_m_s[b];
+      const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
+      if (!(d2 <= max_disp2)) max_disp2 = d2;
+      finite = finite && std::isfinite(d2);
+    }
+    block_totals_[block].max_displacement2_m2 = max_disp2;
+    block_totals_[block].finite = finite;
   });
   ++steps_;
   set_wall_motion(wall_angle_rad, wall_omega_rad_s);
 
   double max_disp2 = 0.0;
   bool finite = true;
-  for (std::size_t b = 0; b < n; ++b) {
-    if (!owned_[b]) continue;
-    const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
-    if (!(d2 <= max_disp2)) max_disp2 = d2;
-    finite = finite && std::isfinite(d2);
+  for (const BlockTotals& totals : block_totals_) {
+    if (!(totals.max_displacement2_m2 <= max_disp2)) max_disp2 = totals.max_displacement2_m2;
+    finite = finite && totals.finite;
   }
   if (!finite) check_state();  // names the ball and the value before the grid sees it
   if (comm_) max_disp2 = comm_->max(max_disp2);  // every rank rebuilds at the same step
@@ -171,46 +238,48 @@ void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
 }
 
 void DemSystem::end_step() {
-  compute_forces(/*final_kick=*/true);
+  if (!comm_) {
+    compute_forces(/*final_kick=*/true, /*book=*/true);
+    return;
+  }
   // The dissipation of a pair across a cut needs its ghost partner's full-step velocity.
-  if (comm_) update_ghosts(/*positions=*/false);
-  book_dissipation();
+  compute_forces(/*final_kick=*/true, /*book=*/false);
+  update_ghosts(/*positions=*/false);
+  for_each_ball([&](std::size_t b) { book_ball_dissipation(b); });
 }
 
-void DemSystem::book_dissipation() {
+void DemSystem::book_ball_dissipation(std::size_t i) {
   // With the full-step velocities now known (see contact_dissipation). Pair energies go to ball
   // i's ledger; only i writes it.
+  if (!owned_[i]) return;  // pairs of a ghost i are booked by its owner
   const double dt = settings_.dt_s;
   const Vec3 omega_wall = wall_omega_rad_s_ * Vec3::UnitZ();
-  parallel_for_split(thread_split_, [&](std::size_t i) {
-    if (!owned_[i]) return;  // pairs of a ghost i are booked by its owner
-    double dn = 0.0, dtan = 0.0, dr = 0.0;
-    const Vec3& vi = balls_.velocity_m_s[i];
-    const Vec3& wi = balls_.omega_rad_s[i];
-    for (Index k = start_[i]; k < start_[i + 1]; ++k) {
-      if (!pair_active_[k]) continue;
-      const Index j = partner_[k];
-      const ContactWork& w = pair_work_[k];
-      const Vec3 v_rel = vi + wi.cross(-pair_arm_[k][0] * w.normal) - balls_.velocity_m_s[j] -
-                         balls_.omega_rad_s[j].cross(pair_arm_[k][1] * w.normal);
-      const ContactDissipation d = contact_dissipation(w, v_rel, wi - balls_.omega_rad_s[j], dt);
-      dn += d.normal_J;
-      dtan += d.tangential_J;
-      dr += d.rolling_J;
-    }
-    for (int c = 0; c < wall_slot_count_[wall_buffer_][i]; ++c) {
-      const WallSlot& slot = wall_slots_[wall_buffer_][i][c];
-      const Vec3 v_rel =
-          vi + wi.cross(slot.point_lab - balls_.position_m[i]) - omega_wall.cross(slot.point_lab);
-      const ContactDissipation d = contact_dissipation(slot.work, v_rel, wi - omega_wall, dt);
-      dn += d.normal_J;
-      dtan += d.tangential_J;
-      dr += d.rolling_J;
-    }
-    dissipated_normal_[i] += dn;
-    dissipated_tangential_[i] += dtan;
-    dissipated_rolling_[i] += dr;
-  });
+  double dn = 0.0, dtan = 0.0, dr = 0.0;
+  const Vec3& vi = balls_.velocity_m_s[i];
+  const Vec3& wi = balls_.omega_rad_s[i];
+  for (Index k = start_[i]; k < start_[i + 1]; ++k) {
+    if (!pair_active_[k]) continue;
+    const Index j = partner_[k];
+    const ContactWork& w = pair_work_[k];
+    const Vec3 v_rel = vi + wi.cross(-pair_arm_[k][0] * w.normal) - balls_.velocity_m_s[j] -
+                       balls_.omega_rad_s[j].cross(pair_arm_[k][1] * w.normal);
+    const ContactDissipation d = contact_dissipation(w, v_rel, wi - balls_.omega_rad_s[j], dt);
+    dn += d.normal_J;
+    dtan += d.tangential_J;
+    dr += d.rolling_J;
+  }
+  for (int c = 0; c < wall_slot_count_[wall_buffer_][i]; ++c) {
+    const WallSlot& slot = wall_slots_[wall_buffer_][i][c];
+    const Vec3 v_rel =
+        vi + wi.cross(slot.point_lab - balls_.position_m[i]) - omega_wall.cross(slot.point_lab);
+    const ContactDissipation d = contact_dissipation(slot.work, v_rel, wi - omega_wall, dt);
+    dn += d.normal_J;
+    dtan += d.tangential_J;
+    dr += d.rolling_J;
+  }
+  dissipated_normal_[i] += dn;
+  dissipated_tangential_[i] += dtan;
+  dissipated_rolling_[i] += dr;
 }
 
 }  // namespace millsim::dem

@@ -1,6 +1,6 @@
-// The cost model by which DemSystem splits its per-ball loops over the threads: a pair is
-// evaluated by its lower-numbered ball, so with an even split by index the first thread holds most
-// of the contacts; the split follows the cost instead.
+// The cost model by which DemSystem splits its blocks of balls (block_totals.hpp) over the
+// threads: a pair is evaluated by its lower-numbered ball, so with an even split by index the
+// first thread holds most of the contacts; the split follows the cost instead.
 #pragma once
 
 namespace millsim::dem {

@@ -145,7 +145,6 @@ void DemSystem::restore(DemState s) {
       wall_slots_[buf].resize(n);
       wall_slot_count_[buf].assign(n, 0);
     }
-    unsound_.assign(n, 0);
   }
   balls_ = std::move(s.balls);
   set_wall_motion(s.wall_angle_rad, s.wall_omega_rad_s);

@@ -14,8 +14,10 @@
 #include <vector>
 
 #include "millsim/core/comm.hpp"
+#include "millsim/core/parallel.hpp"
 #include "millsim/core/slabs.hpp"
 #include "millsim/dem/balls.hpp"
+#include "millsim/dem/block_totals.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/dem/settings.hpp"
 #include "millsim/dem/state.hpp"
@@ -115,12 +117,26 @@ class DemSystem {
  private:
   void rebuild_neighbours();
   void build_reverse_index();  // reverse_start_/reverse_pair_ from start_/partner_
-  void compute_forces(bool final_kick);
+  // The force evaluation (and with book the dissipation booking, in the same thread team).
+  void compute_forces(bool final_kick, bool book = false);
+  // Ball b's force and torque from its pairs, walls, the external load and gravity (and with
+  // final_kick the second half kick); a block's totals (block_totals.hpp).
+  void gather_ball(std::size_t b, bool final_kick);
+  void sum_block(std::size_t block);
+  std::pair<std::size_t, std::size_t> block_balls(std::size_t block) const;  // [first, last)
+  // body(b) for every ball, the blocks split over the threads by thread_split_.
+  template <class Body>
+  void for_each_ball(const Body& body) const {
+    parallel_for_split(thread_split_, [&](std::size_t block) {
+      const auto [first, last] = block_balls(block);
+      for (std::size_t b = first; b < last; ++b) body(b);
+    });
+  }
   void pair_forces(std::size_t ball);
   void wall_forces(std::size_t ball);
   bool ball_is_sound(std::size_t ball) const;  // finite, inside, stable, overlap within limits
   void check_state() const;
-  void book_dissipation();
+  void book_ball_dissipation(std::size_t ball);  // the step's dissipation in ball's ledgers
   // Distributed runs: migration of balls to the rank of their slab and new ghosts (at a rebuild),
   // and the renewal of the ghosts' state from their owners (every step).
   void redistribute(bool rebuild = true);
@@ -175,7 +191,6 @@ class DemSystem {
 
   // Running per-ball energy ledgers (summed only when asked, in a fixed order).
   std::vector<double> dissipated_normal_, dissipated_tangential_, dissipated_rolling_;
-  std::vector<std::uint8_t> unsound_;  // 1: the ball failed ball_is_sound in the last evaluation
   std::vector<double> overlap_ratio_;  // worst overlap / radius of the last evaluation
   // Largest weighted ω² (stability_weights) of the ball's contacts in the last evaluation: the
   // step is stable while Δt² times it stays below 4.
@@ -187,12 +202,14 @@ class DemSystem {
     bool impact = false;  // one of them began this evaluation
   };
   std::vector<PairCount> pair_active_count_;  // per ball, from pair_forces
-  // Splitting the per-ball loops over the threads by cost (split_threads): the wall part of a
-  // ball's cost from its last wall_forces, the cost per ball, the bounds, and the rebuild count
-  // they were made at.
+  // Splitting the blocks of balls over the threads by cost (split_threads, ensure_split): the wall
+  // part of a ball's cost from its last wall_forces, the cost per block, the bounds in blocks, and
+  // the rebuild count they were made at; each block's totals of the step.
   void split_threads();
-  std::vector<float> wall_cost_, ball_cost_;
+  void ensure_split(bool renew);
+  std::vector<float> wall_cost_, block_cost_;
   std::vector<std::size_t> thread_split_;
+  std::vector<BlockTotals> block_totals_;
   long long split_rebuild_ = -1;
   std::vector<double> pair_impacts_J_, wall_impacts_J_;
   std::vector<Vec3> external_force_N_, external_torque_Nm_;

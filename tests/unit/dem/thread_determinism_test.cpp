@@ -57,6 +57,7 @@ struct RunResult {
   std::size_t most_pair_contacts = 0, most_wall_contacts = 0;
   long long rebuilds = 0;
   double drive_torque_Nm = 0.0;
+  EnergyBudget energy;
 };
 
 RunResult run(int threads) {
@@ -84,6 +85,7 @@ RunResult run(int threads) {
   r.balls = system.balls();
   r.rebuilds = system.neighbour_rebuilds();
   r.drive_torque_Nm = system.drive_torque_Nm();
+  r.energy = system.energy();
   return r;
 }
 
@@ -99,6 +101,11 @@ TEST(DemThreads, ResultsDoNotDependOnThreadCount) {
   millsim::set_thread_count(previous);
   EXPECT_TRUE(bitwise_equal(one.balls.position_m, three.balls.position_m));
   EXPECT_TRUE(bitwise_equal(one.balls.velocity_m_s, three.balls.velocity_m_s));
+  // The totals are sums over blocks of balls in a fixed order, whatever the split.
+  EXPECT_EQ(std::memcmp(&one.drive_torque_Nm, &three.drive_torque_Nm, sizeof(double)), 0);
+  EXPECT_EQ(one.energy.dissipated_normal_J, three.energy.dissipated_normal_J);
+  EXPECT_EQ(one.energy.dissipated_tangential_J, three.energy.dissipated_tangential_J);
+  EXPECT_GT(one.energy.dissipated_normal_J, 0.0);
 
   // The run must exercise what could break determinism: contacts, walls, list rebuilds.
   EXPECT_GE(one.most_pair_contacts, 10u);
