@@ -28,3 +28,10 @@ target_link_libraries(millsim_sph_bench PRIVATE millsim_lib CLI11::CLI11)
 add_executable(millsim_mpi_collectives ${CMAKE_CURRENT_SOURCE_DIR}/mpi/collectives.cpp)
 target_compile_options(millsim_mpi_collectives PRIVATE ${MILLSIM_WARNINGS})
 target_link_libraries(millsim_mpi_collectives PRIVATE millsim_lib)
+
+# DEM cost per ball-step and memory per ball from the default charge to ~10^5 balls
+# (bench/scale/large_charge.cpp; docs/performance.md).
+add_executable(millsim_scale_bench ${CMAKE_CURRENT_SOURCE_DIR}/scale/large_charge.cpp)
+target_compile_options(millsim_scale_bench PRIVATE ${MILLSIM_WARNINGS})
+target_link_libraries(millsim_scale_bench PRIVATE millsim_lib CLI11::CLI11)
+target_compile_definitions(millsim_scale_bench PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
