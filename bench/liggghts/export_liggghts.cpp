@@ -112,7 +112,7 @@ void write_meshes(const millsim::dem::DemSystem& dem, const millsim::sim::Scenar
 }
 
 void write_data_file(const millsim::dem::DemSystem& dem, const fs::path& path, double time_s) {
-  const auto& b = dem.balls();
+  const millsim::dem::Balls b = dem.gather_balls();  // in global order, as the scenario builds them
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const auto& w : dem.walls_body_frame())
     for (const Vec3& p : w.nodes_m) {

@@ -97,6 +97,13 @@ void add_run_keys(Schema& s) {
   s.add(integer("run.max_steps", "10000000000", 1, 1e15,
                 "Refuse scenarios whose run.end_time_s / time step exceeds this many steps (guards "
                 "against typos: the default case takes about 2·10⁶)."));
+  s.add(boolean("run.spatial_ball_order", "true",
+                "Hold the balls in memory in the order of their neighbour cells, renewed as the "
+                "charge mixes: neighbours lie together in memory and each thread works on its own "
+                "part of the charge. The same trajectories as `false`; sums over balls (drive "
+                "torque, wall loads) differ by round-off. Applies to one rank with rigid mill "
+                "surfaces and no pulp; ignored otherwise (the couplings and ranks keep the balls "
+                "in their global order)."));
 }
 
 // [mill]

@@ -30,10 +30,11 @@ bool DemSystem::ball_is_sound(std::size_t b) const {
 void DemSystem::check_state() const {
   const std::size_t n = balls_.size();
   const double t = static_cast<double>(steps_) * settings_.dt_s;
-  // Each kind of failure is looked for over all balls before the next, so the message names the
-  // most basic one: a non-finite state, a ball outside the mill, a step beyond the stability
-  // limit, an overlap beyond the safe fraction.
-  for (std::size_t b = 0; b < n; ++b) {
+  // Each kind of failure is looked for over all balls (in global order) before the next, so the
+  // message names the most basic one: a non-finite state, a ball outside the mill, a step beyond
+  // the stability limit, an overlap beyond the safe fraction.
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t b = by_number(q);
     if (!owned_[b]) continue;  // a ghost is checked by its owner
     const Vec3& x = balls_.position_m[b];
     const Vec3& v = balls_.velocity_m_s[b];
@@ -54,7 +55,8 @@ void DemSystem::check_state() const {
           gid_[b], what, t, steps_));
   }
   if (settings_.containment_radius_m > 0.0) {
-    for (std::size_t b = 0; b < n; ++b) {
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t b = by_number(q);
       if (!owned_[b]) continue;
       const Vec3& x = balls_.position_m[b];
       const double r = balls_.radius_m[b];
@@ -76,7 +78,8 @@ void DemSystem::check_state() const {
   }
   const double dt = settings_.dt_s;
   const double limit = settings_.stability_fraction * 2.0;
-  for (std::size_t b = 0; b < n; ++b) {
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t b = by_number(q);
     if (!owned_[b]) continue;
     if (!(dt * dt * contact_omega2_[b] <= limit * limit)) {
       const double omega = std::sqrt(contact_omega2_[b]);
@@ -90,7 +93,8 @@ void DemSystem::check_state() const {
           t, steps_, gid_[b], omega, 2.0 / omega, settings_.stability_fraction, limit / omega, dt));
     }
   }
-  for (std::size_t b = 0; b < n; ++b) {
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t b = by_number(q);
     if (!owned_[b]) continue;
     if (!(overlap_ratio_[b] <= settings_.max_overlap_fraction)) {
       throw InstabilityError(fmt::format(

@@ -12,7 +12,11 @@ namespace millsim::dem {
 
 void DemSystem::rebuild_neighbours() {
   const std::size_t n = balls_.size();
-  const Index outside = grid_.build(balls_.position_m);
+  Index outside = grid_.build(balls_.position_m);
+  if (outside < 0 && settings_.spatial_order && !comm_ && rebuilds_ % kSortEveryRebuilds == 0) {
+    sort_balls_spatially();
+    outside = grid_.build(balls_.position_m);
+  }
   if (outside >= 0) {
     const Vec3& p = balls_.position_m[outside];
     throw InstabilityError(fmt::format(
@@ -23,13 +27,17 @@ void DemSystem::rebuild_neighbours() {
   }
   const double skin = settings_.skin_m;
   std::vector<Index> count(n + 1, 0);
-  // Pass 1 counts partners j > i within reach, pass 2 stores them sorted.
+  // Pass 1 counts the partners j of i within reach, pass 2 stores them sorted. A pair is listed
+  // under its ball of the lower global number, which evaluates it; partners and reverse pairs
+  // come in increasing global number, so forces are gathered in the same order in any storage
+  // order of the balls.
   auto visit = [&](std::size_t i, auto&& on_partner) {
     const Vec3& xi = balls_.position_m[i];
     const double ri = balls_.radius_m[i];
     const bool ghost_i = owned_[i] == 0;
+    const Index gi = gid_[i];
     grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
-      if (static_cast<std::size_t>(j) <= i) return;
+      if (gid_[j] <= gi) return;
       if (ghost_i && owned_[j] == 0) return;  // two ghosts: their owners evaluate the pair
       const double reach = ri + balls_.radius_m[j] + skin;
       if ((balls_.position_m[j] - xi).squaredNorm() < reach * reach) on_partner(j);
@@ -44,23 +52,32 @@ void DemSystem::rebuild_neighbours() {
   std::vector<Index> partner(static_cast<std::size_t>(count[n]));
   std::vector<ContactHistory> history(partner.size());
   std::vector<std::uint8_t> active(partner.size(), 0);
+  // One rank: where each ball was held when the old list was built (it may have been sorted since).
+  std::vector<Index> old_index;
+  if (!comm_ && !start_.empty()) {
+    old_index.assign(n, -1);
+    for (std::size_t p = 0; p < list_gid_.size(); ++p)
+      old_index[static_cast<std::size_t>(list_gid_[p])] = static_cast<Index>(p);
+  }
+  const auto by_gid = [&](Index a, Index b) { return gid_[a] < gid_[b]; };
   parallel_for(n, [&](std::size_t i) {
     Index k = count[i];
     visit(i, [&](Index j) { partner[k++] = j; });
-    std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
+    std::sort(partner.begin() + count[i], partner.begin() + count[i + 1], by_gid);
     // Carry contact history over from the old list, matched by global number (both partner lists
-    // are sorted, and the balls held here are in increasing global number). On one rank the
-    // numbers are the indices and the ball is where it was.
+    // are in increasing global number).
     if (!start_.empty()) {
       const Index g = gid_[i];
-      Index oi = static_cast<Index>(i);
-      if (comm_) {
+      Index oi = -1;
+      if (comm_) {  // the balls held here are in increasing global number
         const auto at = std::lower_bound(list_gid_.begin(), list_gid_.end(), g);
         oi = at != list_gid_.end() && *at == g ? static_cast<Index>(at - list_gid_.begin()) : -1;
+      } else {
+        oi = old_index[static_cast<std::size_t>(g)];
       }
       Index old = oi >= 0 ? start_[oi] : 0;
       const Index old_end = oi >= 0 ? start_[oi + 1] : 0;
-      const auto old_gid = [&](Index p) { return comm_ ? list_gid_[p] : p; };
+      const auto old_gid = [&](Index p) { return list_gid_[p]; };
       for (Index m = count[i]; m < count[i + 1]; ++m) {
         const Index gj = gid_[partner[m]];
         while (old < old_end && old_gid(partner_[old]) < gj) ++old;
@@ -99,15 +116,17 @@ void DemSystem::rebuild_neighbours() {
 }
 
 void DemSystem::build_reverse_index() {
-  // For each ball b, the pairs (i, b) with i < b, in increasing i.
+  // For each ball b, the pairs (i, b) listed under i, in increasing global number of i.
   const std::size_t n = balls_.size();
   reverse_start_.assign(n + 1, 0);
   for (Index j : partner_) ++reverse_start_[j + 1];
   for (std::size_t b = 0; b < n; ++b) reverse_start_[b + 1] += reverse_start_[b];
   reverse_pair_.resize(partner_.size());
   std::vector<Index> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t i = by_number(q);
     for (Index k = start_[i]; k < start_[i + 1]; ++k) reverse_pair_[fill[partner_[k]]++] = k;
+  }
 }
 
 }  // namespace millsim::dem

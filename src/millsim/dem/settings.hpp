@@ -30,6 +30,11 @@ struct DemSettings {
   // this fraction of that limit. Set-up refuses time steps beyond 0.8 of it at the reference
   // impact speed (sim/limits.hpp), so 0.9 stops only impacts harder than the step was chosen for.
   double stability_fraction = 0.9;
+  // One rank only: hold the balls in the order of the neighbour grid's cells, renewed at every
+  // kSortEveryRebuilds-th list rebuild, so that neighbours lie near each other in memory and each
+  // thread's share is a compact part of the charge. The trajectories stay those of the global
+  // numbering; only sums over balls (torque, wall loads) may change by round-off.
+  bool spatial_order = false;
 };
 
 }  // namespace millsim::dem

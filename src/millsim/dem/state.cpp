@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <numeric>
 
 #include "millsim/core/error.hpp"
 
@@ -57,6 +58,8 @@ DemState DemSystem::state() const {
     s.ghost_recv = ghost_recv_;
     s.list_gid = list_gid_;
     s.global_balls = global_balls_;
+  } else if (!by_number_.empty()) {
+    s.gid = gid_;  // one rank in spatial order: which ball each entry is
   }
   return s;
 }
@@ -96,9 +99,23 @@ void DemSystem::restore(DemState s) {
   } else {
     if (s.balls.size() != n)
       mismatch(fmt::format("it holds {} balls, the scenario builds {}", s.balls.size(), n));
-    for (std::size_t b = 0; b < n; ++b)
-      if (s.balls.radius_m[b] != balls_.radius_m[b] || s.balls.mass_kg[b] != balls_.mass_kg[b])
-        mismatch(fmt::format("ball {} has another radius or mass", b));
+    // Balls in spatial order carry their global numbers: each number once.
+    if (!s.gid.empty()) {
+      std::vector<std::uint8_t> seen(n, 0);
+      if (s.gid.size() != n) mismatch("its ball numbers do not match its balls");
+      for (Index g : s.gid) {
+        if (g < 0 || static_cast<std::size_t>(g) >= n || seen[static_cast<std::size_t>(g)])
+          mismatch("its global ball numbers are out of range or repeated");
+        seen[static_cast<std::size_t>(g)] = 1;
+      }
+    }
+    for (std::size_t b = 0; b < n; ++b) {
+      const Index g = s.gid.empty() ? static_cast<Index>(b) : s.gid[b];
+      const std::size_t here = by_number(static_cast<std::size_t>(g));
+      if (s.balls.radius_m[b] != balls_.radius_m[here] ||
+          s.balls.mass_kg[b] != balls_.mass_kg[here])
+        mismatch(fmt::format("ball {} has another radius or mass", g));
+    }
   }
   const std::size_t pairs = s.partner.size();
   const bool sizes_ok =
@@ -120,8 +137,11 @@ void DemSystem::restore(DemState s) {
   if (!sizes_ok) mismatch("its arrays do not match the ball, pair and wall counts");
   for (std::size_t i = 0; i < n; ++i) {
     if (s.start[i] > s.start[i + 1]) mismatch("its neighbour list is not ordered");
+    // A pair is listed under its ball of the lower global number.
+    const auto number = [&](Index b) { return s.gid.empty() ? b : s.gid[b]; };
     for (Index k = s.start[i]; k < s.start[i + 1]; ++k)
-      if (s.partner[k] <= static_cast<Index>(i) || static_cast<std::size_t>(s.partner[k]) >= n)
+      if (s.partner[k] < 0 || static_cast<std::size_t>(s.partner[k]) >= n ||
+          number(s.partner[k]) <= number(static_cast<Index>(i)))
         mismatch("its neighbour list names a ball that does not exist");
     if (s.wall_slot_count[i] > kMaxWallContacts) mismatch("a ball has too many wall contacts");
     for (int c = 0; c < s.wall_slot_count[i]; ++c) {
@@ -145,6 +165,19 @@ void DemSystem::restore(DemState s) {
       wall_slots_[buf].resize(n);
       wall_slot_count_[buf].assign(n, 0);
     }
+  } else {
+    // One rank: the storage order of the checkpoint (global order when it has no numbers).
+    if (s.gid.empty()) {
+      std::iota(gid_.begin(), gid_.end(), Index{0});
+      by_number_.clear();
+    } else {
+      gid_ = std::move(s.gid);
+      by_number_.assign(n, 0);
+      for (std::size_t b = 0; b < n; ++b)
+        by_number_[static_cast<std::size_t>(gid_[b])] = static_cast<Index>(b);
+    }
+    list_gid_ = gid_;  // the list was built in this order (a sort comes just before a build)
+    for (int buf = 0; buf < 2; ++buf) wall_slot_count_[buf].assign(n, 0);
   }
   balls_ = std::move(s.balls);
   set_wall_motion(s.wall_angle_rad, s.wall_omega_rad_s);

@@ -59,7 +59,8 @@ struct DemState {
   // Over ranks (DemSystem::distribute): the slabs, the global number and ownership of every ball
   // held here (balls, and every per-ball array above, hold this rank's own balls and ghosts), the
   // ghosts' traffic and the numbers of the balls the neighbour list was built on. One rank: ranks
-  // is 1 and the rest is empty.
+  // is 1, gid holds the global numbers of the balls in spatial order (DemSettings::spatial_order)
+  // and is empty when they are in global order, and the rest is empty.
   int ranks = 1;
   std::vector<double> slab_cuts_m;
   std::vector<Index> gid;

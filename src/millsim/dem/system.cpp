@@ -131,7 +131,9 @@ void DemSystem::initialise() {
 EnergyBudget DemSystem::energy() const {
   EnergyBudget e;
   const Vec3 g = settings_.gravity_m_s2;
-  for (std::size_t b = 0; b < balls_.size(); ++b) {
+  // Summed in global order: the same bits in any storage order of the balls.
+  for (std::size_t q = 0; q < balls_.size(); ++q) {
+    const std::size_t b = by_number(q);
     if (!owned_[b]) continue;
     e.kinetic_J += 0.5 * balls_.mass_kg[b] * balls_.velocity_m_s[b].squaredNorm() +
                    0.5 * balls_.inertia_kg_m2[b] * balls_.omega_rad_s[b].squaredNorm();
@@ -141,9 +143,11 @@ EnergyBudget DemSystem::energy() const {
     e.dissipated_tangential_J += dissipated_tangential_[b];
     e.dissipated_rolling_J += dissipated_rolling_[b];
   }
-  for (std::size_t i = 0; i < balls_.size(); ++i)
+  for (std::size_t q = 0; q < balls_.size(); ++q) {
+    const std::size_t i = by_number(q);
     if (owned_[i])
       for (Index k = start_[i]; k < start_[i + 1]; ++k) e.elastic_J += pair_elastic_[k];
+  }
   if (comm_) {
     std::array<double, 6> sums = {e.kinetic_J,
                                   e.potential_J,

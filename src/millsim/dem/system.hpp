@@ -3,8 +3,8 @@
 // velocity Verlet. Forces are gathered per ball in a fixed order, so results do not depend on the
 // number of threads.
 // Implemented by topic: system.cpp (construction, energy), neighbour_list.cpp, pair_contacts.cpp,
-// wall_forces.cpp, integrator.cpp (the step), diagnostics.cpp, state.cpp (checkpoints) and
-// distribute.cpp (ranks).
+// wall_forces.cpp, integrator.cpp (the step), diagnostics.cpp, state.cpp (checkpoints),
+// spatial_order.cpp (the storage order of the balls) and distribute.cpp (ranks).
 #pragma once
 
 #include <array>
@@ -40,6 +40,9 @@ struct EnergyBudget {
 class DemSystem {
  public:
   static constexpr int kMaxWallContacts = 8;
+  // With DemSettings::spatial_order, the balls are sorted at every this many list rebuilds (about
+  // 10³ steps in a mill: the charge mixes over 10⁵).
+  static constexpr long long kSortEveryRebuilds = 8;
 
   DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
             std::vector<geometry::TriangleMesh> walls_body_frame, DemSettings settings);
@@ -70,9 +73,12 @@ class DemSystem {
   // must outlive the system.
   void distribute(const Comm& comm, Slabs slabs);
   bool distributed() const { return comm_ != nullptr; }
-  // The balls this rank holds are its own ones and ghosts, in increasing global number.
+  // The balls this rank holds are its own ones and ghosts, in increasing global number. On one
+  // rank with DemSettings::spatial_order they are held in the order of their cells instead:
+  // global_id() tells which ball balls()[b] is, and balls_in_number_order() is false.
   bool is_owned(std::size_t b) const { return owned_[b] != 0; }
   Index global_id(std::size_t b) const { return gid_[b]; }
+  bool balls_in_number_order() const { return comm_ == nullptr && by_number_.empty(); }
   std::size_t owned_count() const { return owned_count_; }
   std::size_t global_ball_count() const { return global_balls_; }
   const Slabs& slabs() const { return slabs_; }
@@ -80,7 +86,7 @@ class DemSystem {
   // reach of a pair (two largest radii) and the Verlet skin.
   double halo_m() const { return 2.0 * max_radius_m_ + settings_.skin_m; }
   // Collective: every ball's state in global order on `root` (ghosts left out), empty elsewhere;
-  // root < 0: on every rank. One rank: a copy of balls().
+  // root < 0: on every rank. One rank: a copy of balls() in global order.
   Balls gather_balls(int root = 0) const;
 
   // Normal impact energies ½ m* v_n² of the contacts that began in the last evaluation, ball-ball
@@ -116,6 +122,12 @@ class DemSystem {
 
  private:
   void rebuild_neighbours();
+  // One rank: holds the balls in the grid's cell order (spatial_order.cpp). by_number(q) is the
+  // index of the ball of global number q.
+  void sort_balls_spatially();
+  std::size_t by_number(std::size_t q) const {
+    return by_number_.empty() ? q : static_cast<std::size_t>(by_number_[q]);
+  }
   void build_reverse_index();  // reverse_start_/reverse_pair_ from start_/partner_
   // The force evaluation (and with book the dissipation booking, in the same thread team).
   void compute_forces(bool final_kick, bool book = false);
@@ -221,6 +233,7 @@ class DemSystem {
   // The whole charge's radii and masses, by global number (checks a restored rank's state).
   std::vector<double> charge_radius_m_, charge_mass_kg_;
   std::vector<Index> gid_;           // global number of each ball held here (ascending)
+  std::vector<Index> by_number_;     // spatial order: the index of each global number, else empty
   std::vector<std::uint8_t> owned_;  // 1: integrated here; 0: a ghost of another rank's ball
   std::size_t owned_count_ = 0, global_balls_ = 0;
   std::vector<std::vector<Index>> ghost_send_, ghost_recv_;  // per rank: balls sent, ghosts filled

@@ -33,9 +33,10 @@ void DemSystem::wall_forces(std::size_t b) {
   const double dt = settings_.dt_s;
   // Last step's contacts are in the other buffer: read them there, write this step's here.
   const SurfaceScan scan = surface_contacts(
-      MeshTriangles(wall_grid_, walls_, settings_.exact_surfaces, triangle_free_radius_m_), x, radius, wall_merge_cos_,
-      wall_slots_[wall_buffer_ ^ 1][b], wall_slot_count_[wall_buffer_ ^ 1][b],
-      wall_slots_[wall_buffer_][b], [](auto& slot) -> auto& { return slot; },
+      MeshTriangles(wall_grid_, walls_, settings_.exact_surfaces, triangle_free_radius_m_), x,
+      radius, wall_merge_cos_, wall_slots_[wall_buffer_ ^ 1][b],
+      wall_slot_count_[wall_buffer_ ^ 1][b], wall_slots_[wall_buffer_][b],
+      [](auto& slot) -> auto& { return slot; },
       [&](const WallCandidate& c, WallSlot& slot, bool inherited) {
         const Vec3 n = rot * c.normal;
         const Vec3 p = rot * c.point;  // contact point on the wall, lab frame

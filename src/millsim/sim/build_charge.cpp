@@ -161,6 +161,8 @@ void Simulation::build_dem() {
   settings.wall_merge_angle_deg = s.wall_merge_angle_deg;
   settings.exact_surfaces = exact_walls(s, walls);
   settings.max_overlap_fraction = s.max_overlap_fraction;
+  // The pulp and FE couplings keep per-ball state by storage index: the balls stay in order there.
+  settings.spatial_order = s.spatial_ball_order && !s.structure.fe && !s.pulp.enabled;
   Vec3 lo(-R, -R, 0.0), hi(R, R, s.drum.length_m);
   double wall_radius = 0.0;
   double wall_z_min = std::numeric_limits<double>::infinity(), wall_z_max = -wall_z_min;

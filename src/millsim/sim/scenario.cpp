@@ -350,6 +350,7 @@ Scenario build_scenario(const config::Config& c) {
   s.seed = static_cast<unsigned>(c.integer("run.seed"));
   s.threads = static_cast<int>(c.integer("run.threads"));
   s.max_steps = c.integer("run.max_steps");
+  s.spatial_ball_order = c.boolean("run.spatial_ball_order");
 
   read_mill(c, s);
   read_systems(c, s);

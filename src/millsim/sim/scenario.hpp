@@ -93,6 +93,7 @@ struct Scenario {
   unsigned seed = 1;
   int threads = 0;
   long long max_steps = 10'000'000'000;  // refuse runs of more time steps (run.max_steps)
+  bool spatial_ball_order = true;        // run.spatial_ball_order (DemSettings::spatial_order)
 
   geometry::DrumSpec drum;
   std::filesystem::path liner_stl;  // empty: parametric

@@ -1,10 +1,13 @@
 // The DEM gathers forces per ball in a fixed order, so a run must give bitwise the same state on
-// one thread and on two: a random polydisperse packing settling in a slowly turning box.
+// one thread and on two, and in the balls' spatial storage order the same trajectories as in their
+// global order: a random polydisperse packing settling in a slowly turning box.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,6 +25,8 @@ using namespace millsim::dem;
 
 constexpr double kBox_m = 0.06;
 constexpr int kSteps = 300;
+// Long enough for the spatial order to be renewed after the balls have moved.
+constexpr int kLongSteps = 1200;
 constexpr double kOmega_rad_s = 2.0;
 
 // Two triangles over the rectangle corner + s u + t v (s, t in [0, 1]), facing along u x v.
@@ -60,9 +65,7 @@ struct RunResult {
   EnergyBudget energy;
 };
 
-RunResult run(int threads) {
-  millsim::set_thread_count(threads);
-  EXPECT_EQ(millsim::thread_count(), threads);
+DemSystem make_system(bool spatial_order) {
   Material soft;  // soft enough for a 4 µs step (t_c/12 at the fastest impacts)
   soft.youngs_modulus_Pa = 5e8;
   soft.poisson_ratio = 0.3;
@@ -73,20 +76,35 @@ RunResult run(int threads) {
   settings.dt_s = 4e-6;
   settings.domain_lower_m = Vec3::Constant(-0.1);
   settings.domain_upper_m = Vec3::Constant(0.2);
-  DemSystem system(random_packing(), law, law, box(), settings);
-  system.set_wall_motion(0.0, kOmega_rad_s);
-  system.initialise();
-  RunResult r;
-  for (int s = 1; s <= kSteps; ++s) {
-    system.step(kOmega_rad_s * s * settings.dt_s, kOmega_rad_s);
+  settings.spatial_order = spatial_order;
+  return DemSystem(random_packing(), law, law, box(), settings);
+}
+
+void advance(DemSystem& system, int first, int last, RunResult& r) {
+  for (int s = first; s <= last; ++s) {
+    system.step(kOmega_rad_s * s * system.dt_s(), kOmega_rad_s);
     r.most_pair_contacts = std::max(r.most_pair_contacts, system.pair_contacts());
     r.most_wall_contacts = std::max(r.most_wall_contacts, system.wall_contacts());
   }
-  r.balls = system.balls();
+}
+
+RunResult result(const DemSystem& system, RunResult r) {
+  r.balls = system.gather_balls();  // in global order, whatever the storage order
   r.rebuilds = system.neighbour_rebuilds();
   r.drive_torque_Nm = system.drive_torque_Nm();
   r.energy = system.energy();
   return r;
+}
+
+RunResult run(int threads, bool spatial_order = false, int steps = kSteps) {
+  millsim::set_thread_count(threads);
+  EXPECT_EQ(millsim::thread_count(), threads);
+  DemSystem system = make_system(spatial_order);
+  system.set_wall_motion(0.0, kOmega_rad_s);
+  system.initialise();
+  RunResult r;
+  advance(system, 1, steps, r);
+  return result(system, r);
 }
 
 bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -121,6 +139,68 @@ TEST(DemThreads, ResultsDoNotDependOnThreadCount) {
   EXPECT_EQ(one.rebuilds, two.rebuilds);
   std::printf("[threads] most pair contacts %zu, most wall contacts %zu, rebuilds %lld\n",
               one.most_pair_contacts, one.most_wall_contacts, one.rebuilds);
+}
+
+void expect_same_balls(const Balls& a, const Balls& b) {
+  EXPECT_TRUE(bitwise_equal(a.position_m, b.position_m));
+  EXPECT_TRUE(bitwise_equal(a.velocity_m_s, b.velocity_m_s));
+  EXPECT_TRUE(bitwise_equal(a.omega_rad_s, b.omega_rad_s));
+  EXPECT_TRUE(bitwise_equal(a.force_N, b.force_N));
+}
+
+// Pairs are oriented and gathered by global number, so holding the balls in their cells' order
+// changes no trajectory; only the drive torque, a sum over balls, is summed in another order.
+TEST(DemSpatialOrder, SameTrajectoriesAsGlobalOrder) {
+  const int previous = millsim::thread_count();
+  const RunResult numbered = run(1, false, kLongSteps);
+  const RunResult spatial = run(1, true, kLongSteps);
+  const RunResult spatial_two = run(2, true, kLongSteps);
+  millsim::set_thread_count(previous);
+  // The order was renewed at least once after the first sort.
+  ASSERT_GT(spatial.rebuilds, DemSystem::kSortEveryRebuilds);
+  expect_same_balls(numbered.balls, spatial.balls);
+  EXPECT_EQ(numbered.rebuilds, spatial.rebuilds);
+  EXPECT_EQ(numbered.most_pair_contacts, spatial.most_pair_contacts);
+  // The energy ledgers are summed in global order: the same bits.
+  EXPECT_EQ(numbered.energy.kinetic_J, spatial.energy.kinetic_J);
+  EXPECT_EQ(numbered.energy.elastic_J, spatial.energy.elastic_J);
+  EXPECT_EQ(numbered.energy.dissipated_normal_J, spatial.energy.dissipated_normal_J);
+  EXPECT_EQ(numbered.energy.dissipated_tangential_J, spatial.energy.dissipated_tangential_J);
+  // Reordering a sum of n terms moves it by at most (n − 1) ε Σ|tᵢ| (Higham 2002, eq. 4.4); the
+  // wall torques of the 150 balls are each below |Στ| + 1 N m here, a generous Σ|tᵢ|.
+  const double sum_bound = 150.0 * (std::abs(numbered.drive_torque_Nm) + 1.0);
+  EXPECT_NEAR(spatial.drive_torque_Nm, numbered.drive_torque_Nm,
+              149.0 * std::numeric_limits<double>::epsilon() * sum_bound);
+  // In spatial order too the thread count changes no bit, totals included.
+  expect_same_balls(spatial.balls, spatial_two.balls);
+  EXPECT_EQ(std::memcmp(&spatial.drive_torque_Nm, &spatial_two.drive_torque_Nm, sizeof(double)), 0);
+}
+
+// A checkpoint keeps the storage order: the restored run continues bit for bit.
+TEST(DemSpatialOrder, CheckpointContinuesBitForBit) {
+  const int previous = millsim::thread_count();
+  millsim::set_thread_count(1);
+  DemSystem whole = make_system(true);
+  whole.set_wall_motion(0.0, kOmega_rad_s);
+  whole.initialise();
+  RunResult w;
+  advance(whole, 1, kLongSteps / 2, w);
+  const DemState saved = whole.state();
+  bool reordered = false;
+  for (std::size_t b = 0; b < whole.balls().size(); ++b)
+    reordered = reordered || whole.global_id(b) != static_cast<millsim::Index>(b);
+  EXPECT_TRUE(reordered) << "the balls should be held in another order than their numbers";
+  advance(whole, kLongSteps / 2 + 1, kLongSteps, w);
+
+  DemSystem resumed = make_system(true);
+  resumed.restore(saved);
+  RunResult r;
+  advance(resumed, kLongSteps / 2 + 1, kLongSteps, r);
+  millsim::set_thread_count(previous);
+  const RunResult a = result(whole, w), b = result(resumed, r);
+  expect_same_balls(a.balls, b.balls);
+  EXPECT_EQ(std::memcmp(&a.drive_torque_Nm, &b.drive_torque_Nm, sizeof(double)), 0);
+  EXPECT_EQ(a.energy.dissipated_normal_J, b.energy.dissipated_normal_J);
 }
 
 }  // namespace

@@ -46,10 +46,11 @@ void FrameRecord::write_frame(double t_s) {
 }
 
 std::string FrameRecord::write_balls() const {
-  const bool spread = p_.comm.size() > 1;
   const dem::DemSystem& dem = p_.balls->dem();
-  const dem::Balls gathered = spread ? dem.gather_balls() : dem::Balls{};
-  const dem::Balls& b = spread ? gathered : dem.balls();
+  // In global order (over ranks, or one rank in spatial order: gathered).
+  const bool gather = !dem.balls_in_number_order();
+  const dem::Balls gathered = gather ? dem.gather_balls() : dem::Balls{};
+  const dem::Balls& b = gather ? gathered : dem.balls();
   std::vector<Vec3> contact_force(b.size());
   for (std::size_t i = 0; i < b.size(); ++i)
     contact_force[i] = b.force_N[i] - b.mass_kg[i] * Vec3(0.0, -kStandardGravity_m_s2, 0.0);

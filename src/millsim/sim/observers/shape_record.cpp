@@ -16,9 +16,9 @@ ShapeRecord::ShapeRecord(const RunParts& parts) : p_(parts), shape_(shape_settin
 void ShapeRecord::observe(double t_s, double /*angle_rad*/, bool /*outer_stepped*/) {
   if (!p_.balls || t_s < next_snapshot_s_) return;
   const dem::DemSystem& dem = p_.balls->dem();
-  const bool spread = p_.comm.size() > 1;
-  const dem::Balls gathered = spread ? dem.gather_balls() : dem::Balls{};
-  const dem::Balls& b = spread ? gathered : dem.balls();  // all balls on rank 0
+  const bool gather = !dem.balls_in_number_order();
+  const dem::Balls gathered = gather ? dem.gather_balls() : dem::Balls{};
+  const dem::Balls& b = gather ? gathered : dem.balls();  // all balls on rank 0, global order
   shape_.add_snapshot(b.position_m, b.radius_m);
   pair_contacts_sum_ += static_cast<double>(dem.pair_contacts());
   ++contact_samples_;
