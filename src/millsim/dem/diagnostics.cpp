@@ -12,9 +12,11 @@ namespace millsim::dem {
 
 bool DemSystem::ball_is_sound(std::size_t b) const {
   const Vec3& x = balls_.position_m[b];
-  if (!(x.allFinite() && balls_.velocity_m_s[b].allFinite() && balls_.omega_rad_s[b].allFinite() &&
-        balls_.force_N[b].allFinite() && balls_.torque_Nm[b].allFinite()))
-    return false;
+  // A NaN or infinity in any component makes the sum non-finite: one test instead of fifteen (a
+  // finite sum that overflows only sends the ball to check_state, which then finds nothing).
+  const Vec3 sum =
+      x + balls_.velocity_m_s[b] + balls_.omega_rad_s[b] + balls_.force_N[b] + balls_.torque_Nm[b];
+  if (!std::isfinite(sum.x() + sum.y() + sum.z())) return false;
   if (settings_.containment_radius_m > 0.0) {
     const double r = balls_.radius_m[b];
     const double reach = settings_.containment_radius_m + r;  // squared: no hypot per ball-step

@@ -15,6 +15,9 @@ namespace millsim::dem {
 
 enum class ExactShape : std::uint8_t { cylinder_inside, plane };
 
+// Relative margin of the quick rejection of centres far inside the shell.
+inline constexpr double kClearlyInside = 1e-9;
+
 struct ExactSurface {
   Index surface = -1;  // its index among the walls
   ExactShape shape = ExactShape::plane;
@@ -34,7 +37,12 @@ inline bool sphere_exact_candidate(const ExactSurface& s, const Vec3& x, double 
   out.surface = s.surface;
   if (s.shape == ExactShape::cylinder_inside) {
     if (x.z() < s.z_min_m || x.z() > s.z_max_m) return false;
-    const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());
+    // Most centres lie well inside R − r: no square root for them (the margin keeps the test
+    // below from deciding differently by round-off).
+    const double rho2 = x.x() * x.x() + x.y() * x.y();
+    const double inner = s.radius_m - radius;
+    if (inner > 0.0 && rho2 < (1.0 - kClearlyInside) * inner * inner) return false;
+    const double rho = std::sqrt(rho2);
     const double gap = s.radius_m - rho;  // centre to the shell, along the radius
     if (gap >= radius || gap <= 0.0) return false;
     const Vec3 inward(-x.x() / rho, -x.y() / rho, 0.0);

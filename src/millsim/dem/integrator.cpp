@@ -144,9 +144,12 @@ void DemSystem::gather_ball(std::size_t b, bool final_kick) {
     f -= pair_force_[k];
     t += pair_torque_j_[k];
   }
-  balls_.force_N[b] =
-      f + wall_force_[b] + external_force_N_[b] + balls_.mass_kg[b] * settings_.gravity_m_s2;
-  balls_.torque_Nm[b] = t + wall_torque_[b] + external_torque_Nm_[b];
+  if (wall_slot_count_[wall_buffer_][b] > 0) {  // the wall results are the ball's (wall_forces)
+    f += wall_force_[b];
+    t += wall_torque_[b];
+  }
+  balls_.force_N[b] = f + external_force_N_[b] + balls_.mass_kg[b] * settings_.gravity_m_s2;
+  balls_.torque_Nm[b] = t + external_torque_Nm_[b];
   if (final_kick) {  // second half kick of velocity Verlet, fused into the same loop
     const double half_dt = 0.5 * settings_.dt_s;
     balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
@@ -167,12 +170,12 @@ void DemSystem::sum_block(std::size_t block) {
   const auto& slots = wall_slots_[wall_buffer_];
   const auto& slot_count = wall_slot_count_[wall_buffer_];
   for (std::size_t b = first; b < last; ++b) {
-    totals.drive_torque_Nm += wall_drive_torque_[b];
-    totals.drive_power_W += wall_power_[b];
     totals.wall_contacts += slot_count[b];
     for (int c = 0; c < slot_count[b]; ++c)
       if (slots[b][c].impact_J > 0.0) totals.wall_impacts_J.push_back(slots[b][c].impact_J);
-    if (slot_count[b] > 0) {
+    if (slot_count[b] > 0) {  // a ball without wall contacts has no wall results
+      totals.drive_torque_Nm += wall_drive_torque_[b];
+      totals.drive_power_W += wall_power_[b];
       for (std::size_t s = 0; s < n_surf; ++s) {
         totals.wall_loads[s].torque_z_Nm += wall_surface_torque_[b * n_surf + s];
         totals.wall_loads[s].force_N += wall_surface_force_[b * n_surf + s];

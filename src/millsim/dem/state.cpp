@@ -44,6 +44,18 @@ DemState DemSystem::state() const {
   s.wall_elastic = wall_elastic_;
   s.wall_surface_torque = wall_surface_torque_;
   s.wall_surface_force = wall_surface_force_;
+  // A ball without wall contacts keeps stale wall results (wall_forces): saved as zeros.
+  const std::size_t n_surf = walls_.size();
+  for (std::size_t b = 0; b < n; ++b) {
+    if (s.wall_slot_count[b] > 0) continue;
+    s.wall_force[b].setZero();
+    s.wall_torque[b].setZero();
+    s.wall_drive_torque[b] = s.wall_power[b] = s.wall_elastic[b] = 0.0;
+    for (std::size_t w = 0; w < n_surf; ++w) {
+      s.wall_surface_torque[b * n_surf + w] = 0.0;
+      s.wall_surface_force[b * n_surf + w].setZero();
+    }
+  }
   s.wall_loads = wall_loads_;
   s.dissipated_normal = dissipated_normal_;
   s.dissipated_tangential = dissipated_tangential_;

@@ -138,7 +138,7 @@ EnergyBudget DemSystem::energy() const {
     e.kinetic_J += 0.5 * balls_.mass_kg[b] * balls_.velocity_m_s[b].squaredNorm() +
                    0.5 * balls_.inertia_kg_m2[b] * balls_.omega_rad_s[b].squaredNorm();
     e.potential_J -= balls_.mass_kg[b] * g.dot(balls_.position_m[b]);
-    e.elastic_J += wall_elastic_[b];
+    if (wall_slot_count_[wall_buffer_][b] > 0) e.elastic_J += wall_elastic_[b];
     e.dissipated_normal_J += dissipated_normal_[b];
     e.dissipated_tangential_J += dissipated_tangential_[b];
     e.dissipated_rolling_J += dissipated_rolling_[b];

@@ -12,15 +12,20 @@ namespace millsim::dem {
 
 void DemSystem::wall_forces(std::size_t b) {
   const std::size_t n_surf = walls_.size();
-  wall_force_[b].setZero();
-  wall_torque_[b].setZero();
-  wall_drive_torque_[b] = 0.0;
-  wall_power_[b] = 0.0;
-  wall_elastic_[b] = 0.0;
-  for (std::size_t s = 0; s < n_surf; ++s) {
-    wall_surface_torque_[b * n_surf + s] = 0.0;
-    wall_surface_force_[b * n_surf + s].setZero();
-  }
+  // The ball's wall results hold meaning only while it has wall contacts (wall_slot_count_): they
+  // are cleared at its first contact, so that most balls, far from the walls, write none.
+  const auto clear_results = [&] {
+    wall_force_[b].setZero();
+    wall_torque_[b].setZero();
+    wall_drive_torque_[b] = 0.0;
+    wall_power_[b] = 0.0;
+    wall_elastic_[b] = 0.0;
+    for (std::size_t s = 0; s < n_surf; ++s) {
+      wall_surface_torque_[b * n_surf + s] = 0.0;
+      wall_surface_force_[b * n_surf + s].setZero();
+    }
+  };
+  bool cleared = false;
   wall_slot_count_[wall_buffer_][b] = 0;
   wall_cost_[b] = 0.0F;
   if (walls_.empty()) return;
@@ -52,6 +57,8 @@ void DemSystem::wall_forces(std::size_t b) {
         // A contact that inherits no history is a new impact: book its normal impact energy.
         slot.impact_J = inherited ? 0.0 : impact_energy_J(kin);
         const ContactResult r = evaluate_contact(ball_wall_, kin, slot.history, dt);
+        if (!cleared) clear_results();
+        cleared = true;
         wall_force_[b] += r.force_N;
         wall_torque_[b] += branch.cross(r.force_N) + r.rolling_torque_Nm;
         // Moment about the axis of the force on the ball: what the drive supplies. The rolling

@@ -74,6 +74,10 @@ TriangleGrid::TriangleGrid(const std::vector<const geometry::TriangleMesh*>& mes
     }
   }
   start_ = std::move(count);
+  occupied_.assign(static_cast<std::size_t>(total + 63) / 64, 0);
+  for (long c = 0; c < total; ++c)
+    if (start_[static_cast<std::size_t>(c) + 1] > start_[static_cast<std::size_t>(c)])
+      occupied_[static_cast<std::size_t>(c) >> 6] |= std::uint64_t{1} << (c & 63);
   planes_.resize(refs_.size());
   for (std::size_t k = 0; k < refs_.size(); ++k) {
     const auto& m = *meshes[refs_[k].surface];
@@ -101,6 +105,8 @@ std::pair<const TriangleRef*, const TriangleRef*> TriangleGrid::candidates(const
     c[d] = static_cast<int>(u);
   }
   const int lin = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+  if (((occupied_[static_cast<std::size_t>(lin) >> 6] >> (lin & 63)) & 1U) == 0)
+    return {nullptr, nullptr};  // an empty cell
   const TriangleRef* base = refs_.data();
   return {base + start_[lin], base + start_[lin + 1]};
 }

@@ -2,6 +2,7 @@
 // given reach of it, so that a sphere of radius <= reach needs to look at one cell only.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "millsim/core/types.hpp"
@@ -36,6 +37,9 @@ class TriangleGrid {
   double cell_m_ = 1.0;
   std::array<int, 3> dims_{};
   std::vector<Index> start_;
+  // One bit per cell, set where the cell lists a triangle: most cells of a mill's grid are empty,
+  // and this small map answers for them without a load from the much larger start_.
+  std::vector<std::uint64_t> occupied_;
   std::vector<TriangleRef> refs_;
   std::vector<Eigen::Vector4d> planes_;
 };
