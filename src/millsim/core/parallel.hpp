@@ -11,6 +11,7 @@ namespace millsim {
 // The calling thread's number in its team and the team's size (0 and 1 outside a parallel region).
 int team_thread();
 int team_size();
+int thread_count();  // the team size parallel_for uses (below, with set_thread_count)
 
 // Calls body(i) for i in [0, n) on the OpenMP thread team. Iterations must be independent.
 template <class Body>
@@ -54,6 +55,10 @@ template <class Body>
 void parallel_for_split(const std::vector<std::size_t>& split, const Body& body) {
   const int parts = static_cast<int>(split.size()) - 1;
   if (parts < 1) return;
+  if (parts == 1 && thread_count() == 1) {  // one thread: no team to start
+    for (std::size_t i = 0; i < split[1]; ++i) body(i);
+    return;
+  }
 #pragma omp parallel
   {
     const int t = team_thread();
@@ -76,6 +81,13 @@ template <class... Bodies>
 void parallel_for_split_phases(const std::vector<std::size_t>& split, const Bodies&... bodies) {
   const int parts = static_cast<int>(split.size()) - 1;
   if (parts < 1) return;
+  if (parts == 1 && thread_count() == 1) {  // one thread: the phases in turn, no team
+    const auto phase = [&](const auto& body) {
+      for (std::size_t i = 0; i < split[1]; ++i) body(i);
+    };
+    (phase(bodies), ...);
+    return;
+  }
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(team_thread());

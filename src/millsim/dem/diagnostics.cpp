@@ -1,6 +1,7 @@
-// DemSystem's checks of every ball after each evaluation: finite state, inside the walls'
-// enclosure, a step within the stability limit of its stiffest contact, an overlap within the safe
-// fraction.
+// DemSystem's diagnosis when the per-ball screen after an evaluation (ball_is_sound, in
+// integrator.cpp with the gather it follows) flags a ball: a non-finite state, a ball outside the
+// walls' enclosure, a step beyond the stability limit of its stiffest contact, an overlap beyond
+// the safe fraction.
 #include "millsim/dem/system.hpp"
 
 #include <fmt/format.h>
@@ -9,25 +10,6 @@
 #include "millsim/core/error.hpp"
 
 namespace millsim::dem {
-
-bool DemSystem::ball_is_sound(std::size_t b) const {
-  const Vec3& x = balls_.position_m[b];
-  // A NaN or infinity in any component makes the sum non-finite: one test instead of fifteen (a
-  // finite sum that overflows only sends the ball to check_state, which then finds nothing).
-  const Vec3 sum =
-      x + balls_.velocity_m_s[b] + balls_.omega_rad_s[b] + balls_.force_N[b] + balls_.torque_Nm[b];
-  if (!std::isfinite(sum.x() + sum.y() + sum.z())) return false;
-  if (settings_.containment_radius_m > 0.0) {
-    const double r = balls_.radius_m[b];
-    const double reach = settings_.containment_radius_m + r;  // squared: no hypot per ball-step
-    if (x.x() * x.x() + x.y() * x.y() > reach * reach ||
-        x.z() < settings_.containment_z_min_m - r || x.z() > settings_.containment_z_max_m + r)
-      return false;
-  }
-  const double limit = settings_.stability_fraction * 2.0;
-  return settings_.dt_s * settings_.dt_s * contact_omega2_[b] <= limit * limit &&
-         overlap_ratio_[b] <= settings_.max_overlap_fraction;
-}
 
 void DemSystem::check_state() const {
   const std::size_t n = balls_.size();

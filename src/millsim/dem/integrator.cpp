@@ -1,7 +1,8 @@
 // DemSystem's step: velocity Verlet (half kick, drift, force evaluation, half kick), the force
 // evaluation with its fixed-order gather and block totals, the split of the blocks over the
 // threads by cost, and the booking of the contacts' dissipation with the full-step velocities.
-// The force evaluation, the gather and the booking run on one thread team (three phases).
+// The force evaluation, the gather with the per-ball screen and the booking run on one thread team
+// (three phases).
 #include "millsim/dem/system.hpp"
 
 #include <algorithm>
@@ -155,6 +156,26 @@ void DemSystem::gather_ball(std::size_t b, bool final_kick) {
     balls_.velocity_m_s[b] += half_dt / balls_.mass_kg[b] * balls_.force_N[b];
     balls_.omega_rad_s[b] += half_dt / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
   }
+}
+
+// The screen after each gather (inlined there); check_state (diagnostics.cpp) names a failure.
+bool DemSystem::ball_is_sound(std::size_t b) const {
+  const Vec3& x = balls_.position_m[b];
+  // A NaN or infinity in any component makes the sum non-finite: one test instead of fifteen (a
+  // finite sum that overflows only sends the ball to check_state, which then finds nothing).
+  const Vec3 sum =
+      x + balls_.velocity_m_s[b] + balls_.omega_rad_s[b] + balls_.force_N[b] + balls_.torque_Nm[b];
+  if (!std::isfinite(sum.x() + sum.y() + sum.z())) return false;
+  if (settings_.containment_radius_m > 0.0) {
+    const double r = balls_.radius_m[b];
+    const double reach = settings_.containment_radius_m + r;  // squared: no hypot per ball-step
+    if (x.x() * x.x() + x.y() * x.y() > reach * reach ||
+        x.z() < settings_.containment_z_min_m - r || x.z() > settings_.containment_z_max_m + r)
+      return false;
+  }
+  const double limit = settings_.stability_fraction * 2.0;
+  return settings_.dt_s * settings_.dt_s * contact_omega2_[b] <= limit * limit &&
+         overlap_ratio_[b] <= settings_.max_overlap_fraction;
 }
 
 void DemSystem::sum_block(std::size_t block) {
