@@ -75,8 +75,8 @@ void parallel_for_split(const std::vector<std::size_t>& split, const Body& body)
 }
 
 // As parallel_for_split for several loops over the same split, one after the other on one thread
-// team, with a barrier after each: one team start per step instead of one per loop (a start costs
-// 5 to 20 µs on a virtual machine, a barrier about half that).
+// team, with a barrier between each two: one team start per step instead of one per loop (a start
+// costs 5 to 20 µs on a virtual machine, a barrier about half that).
 template <class... Bodies>
 void parallel_for_split_phases(const std::vector<std::size_t>& split, const Bodies&... bodies) {
   const int parts = static_cast<int>(split.size()) - 1;
@@ -92,10 +92,14 @@ void parallel_for_split_phases(const std::vector<std::size_t>& split, const Bodi
   {
     const auto t = static_cast<std::size_t>(team_thread());
     const bool own_range = team_size() == parts;
+    std::size_t phases_left = sizeof...(bodies);  // the region's end is the last phase's barrier
     const auto phase = [&](const auto& body) {
+      --phases_left;
       if (own_range) {
         for (std::size_t i = split[t]; i < split[t + 1]; ++i) body(i);
+        if (phases_left > 0) {
 #pragma omp barrier
+        }
       } else {
 #pragma omp for schedule(static)
         for (long long i = 0; i < static_cast<long long>(split.back()); ++i)
