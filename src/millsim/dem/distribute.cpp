@@ -232,21 +232,7 @@ void DemSystem::update_ghosts(bool positions) {
 
 Balls DemSystem::gather_balls(int root) const {
   if (!comm_ && by_number_.empty()) return balls_;
-  if (!comm_) {  // one rank in spatial order: the balls in global order
-    Balls all = balls_;
-    for (std::size_t q = 0; q < balls_.size(); ++q) {
-      const std::size_t b = by_number(q);
-      all.position_m[q] = balls_.position_m[b];
-      all.velocity_m_s[q] = balls_.velocity_m_s[b];
-      all.omega_rad_s[q] = balls_.omega_rad_s[b];
-      all.force_N[q] = balls_.force_N[b];
-      all.torque_Nm[q] = balls_.torque_Nm[b];
-      all.radius_m[q] = balls_.radius_m[b];
-      all.mass_kg[q] = balls_.mass_kg[b];
-      all.inertia_kg_m2[q] = balls_.inertia_kg_m2[b];
-    }
-    return all;
-  }
+  if (!comm_) return balls_by_number();  // one rank in spatial order
   Bytes mine;
   for (std::size_t b = 0; b < balls_.size(); ++b) {
     if (!owned_[b]) continue;

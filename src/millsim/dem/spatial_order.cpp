@@ -23,21 +23,38 @@ void permute(std::vector<T>& v, const std::vector<Index>& from, std::size_t stri
   v = std::move(out);
 }
 
+// The balls' state renumbered the same way.
+void permute(Balls& balls, const std::vector<Index>& from) {
+  permute(balls.position_m, from);
+  permute(balls.velocity_m_s, from);
+  permute(balls.omega_rad_s, from);
+  permute(balls.force_N, from);
+  permute(balls.torque_Nm, from);
+  permute(balls.radius_m, from);
+  permute(balls.mass_kg, from);
+  permute(balls.inertia_kg_m2, from);
+}
+
 }  // namespace
+
+void DemSystem::index_by_number() {
+  by_number_.assign(gid_.size(), 0);
+  for (std::size_t b = 0; b < gid_.size(); ++b)
+    by_number_[static_cast<std::size_t>(gid_[b])] = static_cast<Index>(b);
+}
+
+Balls DemSystem::balls_by_number() const {
+  Balls all = balls_;
+  permute(all, by_number_);  // entry q: the ball of global number q
+  return all;
+}
 
 void DemSystem::sort_balls_spatially() {
   // The grid was just built from the current positions: its points in cell order (a counting
   // sort, stable in the current order) are the new order.
   const std::vector<Index> from = grid_.sorted();
   const std::size_t n = from.size();
-  permute(balls_.position_m, from);
-  permute(balls_.velocity_m_s, from);
-  permute(balls_.omega_rad_s, from);
-  permute(balls_.force_N, from);
-  permute(balls_.torque_Nm, from);
-  permute(balls_.radius_m, from);
-  permute(balls_.mass_kg, from);
-  permute(balls_.inertia_kg_m2, from);
+  permute(balls_, from);
   permute(gid_, from);
   permute(owned_, from);
   permute(external_force_N_, from);
@@ -62,9 +79,7 @@ void DemSystem::sort_balls_spatially() {
     wall_slot_count_[spare][k] = count;
   }
   wall_buffer_ = spare;
-  by_number_.assign(n, 0);
-  for (std::size_t k = 0; k < n; ++k)
-    by_number_[static_cast<std::size_t>(gid_[k])] = static_cast<Index>(k);
+  index_by_number();
 }
 
 }  // namespace millsim::dem

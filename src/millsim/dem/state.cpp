@@ -184,9 +184,7 @@ void DemSystem::restore(DemState s) {
       by_number_.clear();
     } else {
       gid_ = std::move(s.gid);
-      by_number_.assign(n, 0);
-      for (std::size_t b = 0; b < n; ++b)
-        by_number_[static_cast<std::size_t>(gid_[b])] = static_cast<Index>(b);
+      index_by_number();
     }
     list_gid_ = gid_;  // the list was built in this order (a sort comes just before a build)
     for (int buf = 0; buf < 2; ++buf) wall_slot_count_[buf].assign(n, 0);

@@ -125,6 +125,8 @@ class DemSystem {
   // One rank: holds the balls in the grid's cell order (spatial_order.cpp). by_number(q) is the
   // index of the ball of global number q.
   void sort_balls_spatially();
+  void index_by_number();         // by_number_ from gid_
+  Balls balls_by_number() const;  // balls() in global order
   std::size_t by_number(std::size_t q) const {
     return by_number_.empty() ? q : static_cast<std::size_t>(by_number_[q]);
   }
