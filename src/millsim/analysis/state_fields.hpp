@@ -5,10 +5,17 @@
 #include <type_traits>
 
 #include "millsim/analysis/impact_histogram.hpp"
+#include "millsim/analysis/liner_wear.hpp"
 #include "millsim/analysis/torque_meter.hpp"
 
 namespace millsim::analysis {
 
+template <class A, class S>
+requires std::is_same_v<std::remove_const_t<S>, LinerWear::State>
+void members(A& a, S& s) {
+  a.field("volume_m3", s.volume_m3);
+  a.field("window_s", s.window_s);
+}
 template <class A, class S>
 requires std::is_same_v<std::remove_const_t<S>, TorqueSample>
 void members(A& a, S& s) {

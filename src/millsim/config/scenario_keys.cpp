@@ -1,8 +1,11 @@
 // Every key of a millsim scenario file, documented where it is defined.
+#include <fmt/format.h>
+
 #include <limits>
 
 #include "millsim/config/schema.hpp"
 #include "millsim/dem/contact_law_registry.hpp"
+#include "millsim/dem/wear.hpp"
 #include "millsim/fem/material.hpp"
 
 namespace millsim::config {
@@ -443,6 +446,43 @@ void add_contact_keys(Schema& s) {
   add_pair(s, "contact.ball_liner", "ball-liner");
 }
 
+// [wear]
+void add_wear_keys(Schema& s) {
+  std::vector<std::string> models;
+  std::string docs;
+  for (const dem::WearModelSpec& m : dem::wear_models()) {
+    models.emplace_back(m.name);
+    docs += fmt::format("{}`{}`: {}", docs.empty() ? "" : "; ", m.name, m.description);
+  }
+  s.add(text("wear.model", "\"none\"", models,
+             "Wear of the mill surfaces (shell, lifters, end walls, STL liner, FE lining) by the "
+             "balls: " +
+                 docs +
+                 " (docs/theory.md, wear). Counted over the averaging window "
+                 "(after analysis.settling_time_s)."));
+  s.add(positive("wear.archard_coefficient", "1.3e-4", "-", 1.0,
+                 "Archard's dimensionless wear coefficient k of the ball-liner pair. Default: "
+                 "hardened tool steel on tool steel, 1.3e-4 (Archard & Hirst 1956, Proc. R. Soc. "
+                 "A 236:397; mild steel on mild steel is 7e-3)."));
+  s.add(positive("wear.hardness_Pa", "8.34e9", "Pa", 1e12,
+                 "Hardness H of the worn liner surface in Archard's law. Default: 850 HV, the "
+                 "hardened tool steel of the default coefficient."));
+  s.add(positive("wear.finnie_coefficient_per_Pa", "6.0e-11", "1/Pa", 1.0,
+                 "Finnie's c/p: the fraction c of particles that cut (about 0.5, Finnie 1960) over "
+                 "the flow pressure p of the liner (default: p = 8.34 GPa, hardened steel). "
+                 "LIGGGHTS' k_finnie."));
+  s.add(text("wear.finnie_form", "\"impact\"", {"impact", "liggghts"},
+             "`impact`: Finnie's volume (c/p) m v² f(α) once per impact, from the speed and "
+             "angle at first touch; `liggghts`: the per-step form of LIGGGHTS 3.8 (fix "
+             "mesh/surface/stress wear finnie), 2 (c/p) |v| |F| f(γ) Δt while the ball "
+             "approaches (v of the centre, spin left out), for side-by-side runs."));
+  s.add(real("wear.max_lifter_fraction_per_cycle", "0.25", "-", 0.0, 1.0,
+             "`millsim wear-cycle`: the largest share of a lifter's height one cycle may wear "
+             "away; a larger --acceleration is refused. The charge is simulated on the geometry "
+             "of the cycle's start, so the profile must change little within a cycle.",
+             true));
+}
+
 // [analysis]
 void add_analysis_keys(Schema& s) {
   s.add(positive("analysis.sample_rate_hz", "100.0", "Hz", 1e7,
@@ -499,6 +539,7 @@ Schema build() {
   add_structure_keys(s);
   add_pulp_keys(s);
   add_contact_keys(s);
+  add_wear_keys(s);
   add_analysis_keys(s);
   add_output_keys(s);
   add_checkpoint_keys(s);

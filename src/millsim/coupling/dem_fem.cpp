@@ -292,6 +292,7 @@ void DemFemContact::reapply_loads(geometry::Surface& surface) {
   Vec3 force = Vec3::Zero();
   std::size_t contacts = 0;
   impacts_J_.clear();
+  wear_.clear();
   for (std::size_t b = 0; b < n; ++b) {
     const int count = count_[buffer_][b];
     if (count == 0) continue;
@@ -300,6 +301,8 @@ void DemFemContact::reapply_loads(geometry::Surface& surface) {
       const DemFemSlot& s = slots_[buffer_][b][c];
       torque += s.wall.point_lab.cross(s.force_N)[2] + s.rolling_torque_Nm[2];
       if (s.wall.impact_J > 0.0) impacts_J_.push_back(s.wall.impact_J);
+      if (s.wall.wear_m3 != 0.0 && settings_.wear.on())
+        wear_.push_back({0, s.wall.triangle, s.wall.point_body, s.wall.wear_m3});
       force -= s.force_N;
       std::array<Vec3, 3> couple{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       if (s.rolling_torque_Nm.squaredNorm() > 0.0)
@@ -364,6 +367,13 @@ void DemFemContact::ball_contacts(std::size_t b, const dem::Balls& balls,
         slot.wall_velocity_m_s = v_wall;
         slot.wall.work = r.work;
         slot.wall.point_lab = p;
+        slot.wall.triangle = c.triangle;
+        if (settings_.wear.on())
+          slot.wall.wear_m3 = dem::contact_wear_m3(
+              settings_.wear,
+              {nrm, kin.velocity_rel_m_s, balls.velocity_m_s[b] - v_wall, r.normal_force_N,
+               r.force_N.norm(), balls.mass_kg[b], !inherited},
+              dt_s);
         elastic_[b] += r.elastic_energy_J;
         overlap_ratio_[b] = std::max(overlap_ratio_[b], c.overlap_m / radius);
         const dem::StabilityWeights& w = weights_[law];

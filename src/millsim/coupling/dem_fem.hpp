@@ -15,6 +15,7 @@
 #include "millsim/dem/balls.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/dem/system.hpp"
+#include "millsim/dem/wear.hpp"
 #include "millsim/geometry/surface.hpp"
 #include "millsim/spatial/triangle_grid.hpp"
 
@@ -25,6 +26,7 @@ struct DemFemSettings {
   double merge_angle_deg = 10.0;
   double max_overlap_fraction = 0.1;  // overlap / radius beyond which the run stops
   double stability_fraction = 0.9;    // of the velocity Verlet limit of the stiffest contact
+  dem::WearSettings wear;             // the surface's wear by the balls (none: not computed)
 };
 
 // One ball-surface contact as carried from one evaluation to the next.
@@ -109,6 +111,9 @@ class DemFemContact {
   double max_overlap_fraction() const { return max_overlap_fraction_; }
   // Normal impact energies of the contacts that began in the last evaluation.
   const std::vector<double>& impacts_J() const { return impacts_J_; }
+  // With a wear law: the volume each contact wore off the surface in the last evaluation, in
+  // ball order (surface 0, the triangle of the contact, the point in the surface's frame).
+  const std::vector<dem::WallWear>& wear() const { return wear_; }
   DemFemEnergy energy() const;
 
   DemFemState state() const;
@@ -149,6 +154,7 @@ class DemFemContact {
   Vec3 force_on_surface_N_ = Vec3::Zero();
   double max_overlap_fraction_ = 0.0;
   std::vector<double> impacts_J_;
+  std::vector<dem::WallWear> wear_;
 
   // Distribution over ranks (none: comm_ is null and every ball is evaluated).
   const Comm* comm_ = nullptr;

@@ -28,6 +28,7 @@ struct alignas(64) BlockTotals {
   std::size_t wall_contacts = 0, pair_contacts = 0;
   std::vector<WallLoad> wall_loads;  // per wall surface
   std::vector<double> pair_impacts_J, wall_impacts_J;
+  std::vector<WallWear> wall_wear;  // with a wear law only
 };
 
 }  // namespace millsim::dem

@@ -94,6 +94,7 @@ void DemSystem::compute_forces(bool final_kick, bool book) {
   for (auto& load : wall_loads_) load = WallLoad{};
   pair_impacts_J_.clear();
   wall_impacts_J_.clear();
+  wall_wear_.clear();
   for (const BlockTotals& totals : block_totals_) {
     torque += totals.drive_torque_Nm;
     power += totals.drive_power_W;
@@ -108,6 +109,7 @@ void DemSystem::compute_forces(bool final_kick, bool book) {
                            totals.pair_impacts_J.end());
     wall_impacts_J_.insert(wall_impacts_J_.end(), totals.wall_impacts_J.begin(),
                            totals.wall_impacts_J.end());
+    wall_wear_.insert(wall_wear_.end(), totals.wall_wear.begin(), totals.wall_wear.end());
   }
   if (comm_) {
     std::vector<double>& sums = reduce_buffer_;  // kept: no allocation per step
@@ -188,12 +190,20 @@ void DemSystem::sum_block(std::size_t block) {
   totals.wall_loads.assign(n_surf, WallLoad{});
   totals.pair_impacts_J.clear();
   totals.wall_impacts_J.clear();
+  totals.wall_wear.clear();
+  const bool wear = settings_.wear.on();
   const auto& slots = wall_slots_[wall_buffer_];
   const auto& slot_count = wall_slot_count_[wall_buffer_];
   for (std::size_t b = first; b < last; ++b) {
     totals.wall_contacts += slot_count[b];
     for (int c = 0; c < slot_count[b]; ++c)
       if (slots[b][c].impact_J > 0.0) totals.wall_impacts_J.push_back(slots[b][c].impact_J);
+    if (wear)
+      for (int c = 0; c < slot_count[b]; ++c) {
+        const WallSlot& s = slots[b][c];
+        if (s.wear_m3 != 0.0)
+          totals.wall_wear.push_back({s.surface, s.triangle, s.point_body, s.wear_m3});
+      }
     if (slot_count[b] > 0) {  // a ball without wall contacts has no wall results
       totals.drive_torque_Nm += wall_drive_torque_[b];
       totals.drive_power_W += wall_power_[b];

@@ -6,6 +6,7 @@
 
 #include "millsim/core/types.hpp"
 #include "millsim/dem/exact_surfaces.hpp"
+#include "millsim/dem/wear.hpp"
 
 namespace millsim::dem {
 
@@ -35,6 +36,8 @@ struct DemSettings {
   // thread's share is a compact part of the charge. The trajectories stay those of the global
   // numbering; only sums over balls (torque, wall loads) may change by round-off.
   bool spatial_order = false;
+  // The wear of the walls by the balls (none: no wear is computed).
+  WearSettings wear;
 };
 
 }  // namespace millsim::dem

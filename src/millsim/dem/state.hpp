@@ -18,14 +18,24 @@ struct WallLoad {
   double torque_z_Nm = 0.0;     // moment of that force about the z axis
 };
 
+// The volume one wall contact wore off in the last evaluation, and where (the wall's body frame).
+struct WallWear {
+  Index surface = -1;
+  Index triangle = -1;  // -1 on an exact surface: the point says where
+  Vec3 point_body = Vec3::Zero();
+  double volume_m3 = 0.0;
+};
+
 // One contact of a ball with a wall surface, as kept from one step to the next.
 struct WallSlot {
   Index surface = -1;
+  Index triangle = -1;  // of the surface, -1 on an exact surface (results only: not checkpointed)
   Vec3 point_body = Vec3::Zero();
   ContactHistory history;
   ContactWork work;               // of the last evaluation, booked after the final kick
   Vec3 point_lab = Vec3::Zero();  // contact point of the last evaluation
   double impact_J = 0.0;          // normal impact energy if the contact began in that evaluation
+  double wear_m3 = 0.0;  // volume it wore off the wall in that evaluation (with a wear law)
 };
 
 // Everything a DemSystem carries from one step to the next, as plain values: what a checkpoint

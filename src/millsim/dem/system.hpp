@@ -93,6 +93,9 @@ class DemSystem {
   // and ball-wall (collision energy spectra).
   const std::vector<double>& pair_impacts_J() const { return pair_impacts_J_; }
   const std::vector<double>& wall_impacts_J() const { return wall_impacts_J_; }
+  // With a wear law (DemSettings::wear): the volume each wall contact wore off in the last
+  // evaluation, in block order (the storage order of the balls).
+  const std::vector<WallWear>& wall_wear() const { return wall_wear_; }
 
   const Balls& balls() const { return balls_; }
   Balls& mutable_balls() { return balls_; }  // for set-up and tests; call initialise() after
@@ -226,6 +229,7 @@ class DemSystem {
   std::vector<BlockTotals> block_totals_;
   long long split_rebuild_ = -1;
   std::vector<double> pair_impacts_J_, wall_impacts_J_;
+  std::vector<WallWear> wall_wear_;
   std::vector<Vec3> external_force_N_, external_torque_Nm_;
 
   // Distribution over ranks (none: comm_ is null, every ball is owned, global id = index).

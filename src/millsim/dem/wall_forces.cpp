@@ -7,6 +7,7 @@
 #include "millsim/dem/impact_energy.hpp"
 #include "millsim/dem/load_balance.hpp"
 #include "millsim/dem/surface_contacts.hpp"
+#include "millsim/dem/wear.hpp"
 
 namespace millsim::dem {
 
@@ -57,6 +58,13 @@ void DemSystem::wall_forces(std::size_t b) {
         // A contact that inherits no history is a new impact: book its normal impact energy.
         slot.impact_J = inherited ? 0.0 : impact_energy_J(kin);
         const ContactResult r = evaluate_contact(ball_wall_, kin, slot.history, dt);
+        slot.triangle = c.triangle;
+        if (settings_.wear.on())
+          slot.wear_m3 =
+              contact_wear_m3(settings_.wear,
+                              {n, kin.velocity_rel_m_s, balls_.velocity_m_s[b] - v_wall,
+                               r.normal_force_N, r.force_N.norm(), balls_.mass_kg[b], !inherited},
+                              dt);
         if (!cleared) clear_results();
         cleared = true;
         wall_force_[b] += r.force_N;

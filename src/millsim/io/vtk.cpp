@@ -112,9 +112,19 @@ void write_polydata(const std::filesystem::path& path, std::span<const Vec3> poi
                     const std::vector<ScalarArray>& scalars,
                     const std::vector<VectorArray>& vectors, CellKind kind,
                     const std::vector<std::int64_t>& connectivity,
-                    const std::vector<std::int64_t>& offsets) {
+                    const std::vector<std::int64_t>& offsets,
+                    const std::vector<ScalarArray>& cell_scalars = {}) {
   AppendedArrays arrays;
-  const std::string point_data = point_data_xml(path, points_m.size(), scalars, vectors, arrays);
+  std::string point_data = point_data_xml(path, points_m.size(), scalars, vectors, arrays);
+  // Cell data only where there is some: files without it stay as they were.
+  if (!cell_scalars.empty()) {
+    point_data += "      <CellData>\n";
+    for (const auto& a : cell_scalars) {
+      check_array(path, a.name, a.values.size(), offsets.size());
+      point_data += "        " + arrays.add("Float64", a.name, 1, a.values);
+    }
+    point_data += "      </CellData>\n";
+  }
   const std::vector<double> flat_points = flattened(points_m);
   const std::string points_xml =
       arrays.add("Float64", "Points", 3, std::span<const double>(flat_points));
@@ -219,7 +229,8 @@ void write_vtp_points(const std::filesystem::path& path, std::span<const Vec3> p
 void write_vtp_surface(const std::filesystem::path& path, std::span<const Vec3> nodes_m,
                        std::span<const geometry::Triangle> triangles,
                        const std::vector<ScalarArray>& scalars,
-                       const std::vector<VectorArray>& vectors) {
+                       const std::vector<VectorArray>& vectors,
+                       const std::vector<ScalarArray>& cell_scalars) {
   constexpr std::size_t kCorners = 3;
   std::vector<std::int64_t> connectivity;
   connectivity.reserve(kCorners * triangles.size());
@@ -235,7 +246,8 @@ void write_vtp_surface(const std::filesystem::path& path, std::span<const Vec3> 
     }
     offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
   }
-  write_polydata(path, nodes_m, scalars, vectors, CellKind::polys, connectivity, offsets);
+  write_polydata(path, nodes_m, scalars, vectors, CellKind::polys, connectivity, offsets,
+                 cell_scalars);
 }
 
 void write_vtp_surface(const std::filesystem::path& path, const geometry::Surface& surface) {

@@ -40,7 +40,8 @@ void write_vtp_points(const std::filesystem::path& path, std::span<const Vec3> p
 void write_vtp_surface(const std::filesystem::path& path, std::span<const Vec3> nodes_m,
                        std::span<const geometry::Triangle> triangles,
                        const std::vector<ScalarArray>& scalars = {},
-                       const std::vector<VectorArray>& vectors = {});
+                       const std::vector<VectorArray>& vectors = {},
+                       const std::vector<ScalarArray>& cell_scalars = {});
 
 // A Surface with its node velocities ("velocity_m_s") and coupling forces ("force_N") where those
 // arrays are filled.

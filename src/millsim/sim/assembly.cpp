@@ -30,7 +30,7 @@ RunAssembly::RunAssembly(const Scenario& s, const DriveProfile& drive, const Com
   coupled_ = !couplings.empty();
 
   RunParts& parts = parts_.emplace(
-      RunParts{s, drive, comm, folder, scheduler, nullptr, nullptr, nullptr, nullptr, {}});
+      RunParts{s, drive, comm, folder, scheduler, nullptr, nullptr, nullptr, nullptr, nullptr, {}});
   parts.balls = balls_ ? &*balls_ : nullptr;
   parts.structure = structure_ ? &*structure_ : nullptr;
   parts.pulp = pulp_ ? &*pulp_ : nullptr;
@@ -44,6 +44,10 @@ RunAssembly::RunAssembly(const Scenario& s, const DriveProfile& drive, const Com
   owned_observers_.push_back(std::make_unique<EnergyRecord>(parts));
   owned_observers_.push_back(std::make_unique<ShapeRecord>(parts));
   owned_observers_.push_back(std::make_unique<ProbeRecord>(parts, *b.probes));
+  if (s.wear.on() && balls_) {
+    owned_observers_.push_back(std::make_unique<WearRecord>(parts));
+    parts.wear = static_cast<const WearRecord*>(owned_observers_.back().get());
+  }
   owned_observers_.push_back(std::make_unique<FrameRecord>(parts));
   for (auto& o : owned_observers_) observers_.push_back(o.get());
   everything_ = parts.all;

@@ -102,6 +102,7 @@ void Simulation::build_coupling() {
   coupling::DemFemSettings cs;
   cs.merge_angle_deg = s.wall_merge_angle_deg;
   cs.max_overlap_fraction = s.max_overlap_fraction;
+  cs.wear = s.wear;
   contact_ = std::make_unique<coupling::DemFemContact>(fe_laws_, std::move(triangle_law),
                                                        fe_->contact_surface(), dem_->balls().size(),
                                                        max_radius, cs);
@@ -163,6 +164,7 @@ void Simulation::build_dem() {
   settings.max_overlap_fraction = s.max_overlap_fraction;
   // The pulp and FE couplings keep per-ball state by storage index: the balls stay in order there.
   settings.spatial_order = s.spatial_ball_order && !s.structure.fe && !s.pulp.enabled;
+  settings.wear = s.wear;
   Vec3 lo(-R, -R, 0.0), hi(R, R, s.drum.length_m);
   double wall_radius = 0.0;
   double wall_z_min = std::numeric_limits<double>::infinity(), wall_z_max = -wall_z_min;

@@ -321,6 +321,19 @@ void read_contact(const config::Config& c, Scenario& s) {
   s.ball_liner = pair(c, "contact.ball_liner");
 }
 
+// [wear]
+void read_wear(const config::Config& c, Scenario& s) {
+  const std::string model = c.string("wear.model");
+  for (const dem::WearModelSpec& spec : dem::wear_models())
+    if (spec.name == model) s.wear.model = spec.model;
+  s.wear.archard_k = c.real("wear.archard_coefficient");
+  s.wear.hardness_Pa = c.real("wear.hardness_Pa");
+  s.wear.finnie_k_per_Pa = c.real("wear.finnie_coefficient_per_Pa");
+  s.wear.finnie_form = c.string("wear.finnie_form") == "liggghts" ? dem::FinnieForm::liggghts
+                                                                  : dem::FinnieForm::impact;
+  s.wear_max_lifter_fraction = c.real("wear.max_lifter_fraction_per_cycle");
+}
+
 // [analysis], [output] and [checkpoint].
 void read_output(const config::Config& c, Scenario& s) {
   const AnalysisSettings analysis_keys = analysis_settings(c);
@@ -357,6 +370,7 @@ Scenario build_scenario(const config::Config& c) {
   const double d_mean = read_charge(c, s);
   read_drive(c, d_mean, s);
   read_contact(c, s);
+  read_wear(c, s);
   read_output(c, s);
 
   // Absurd but well-typed: a charge too large for the machine or the grids, a time step beyond

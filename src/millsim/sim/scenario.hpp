@@ -10,6 +10,7 @@
 #include "millsim/analysis/torque_meter.hpp"
 #include "millsim/config/config.hpp"
 #include "millsim/dem/contact_law.hpp"
+#include "millsim/dem/wear.hpp"
 #include "millsim/fem/lining_mesh.hpp"
 #include "millsim/fem/system.hpp"
 #include "millsim/geometry/mill_geometry.hpp"
@@ -72,7 +73,7 @@ struct PulpSpec {
   bool enabled = false;
   double fill_fraction = 0.3;  // of the free inside volume, when volume_m3 is 0
   double volume_m3 = 0.0;
-  double void_excess = 0.1;  // with a charge: pulp = (1 + this) × the bed's voids
+  double void_excess = 0.1;           // with a charge: pulp = (1 + this) × the bed's voids
   double charge_settle_time_s = 0.4;  // with a charge: DEM-only settling before the pulp is filled
   std::optional<double> speed_of_sound_m_s;  // unset: 10 × the expected flow speed
   sph::SphSettings settings;                 // dp, kernel, EOS (c₀ filled in by Simulation)
@@ -116,6 +117,8 @@ struct Scenario {
   double wall_merge_angle_deg = 10.0;
   double max_overlap_fraction = 0.1;
   dem::PairProperties ball_ball, ball_liner;
+  dem::WearSettings wear;                  // [wear]
+  double wear_max_lifter_fraction = 0.25;  // wear.max_lifter_fraction_per_cycle
 
   analysis::TorqueMeterSettings torque;
   double charge_shape_interval_s = 0.02;

@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "millsim/core/constants.hpp"
 #include "millsim/core/rotation.hpp"
 #include "millsim/sim/observers/observers.hpp"
@@ -42,6 +44,9 @@ void FrameRecord::write_frame(double t_s) {
     series_->add(t_s, write_balls(), "balls");
     if (!p_.pulp) series_->add(t_s, write_rigid_mill(), "mill");
   }
+  // Worn surfaces the mill part does not show: the FE lining, and with the pulp all of them.
+  if (p_.wear && (p_.pulp || p_.wear->rigid_surfaces() < p_.wear->summed().meshes().size()))
+    series_->add(t_s, write_wear(p_.drive.angle_at(t_s)), "wear");
   ++frame_;
 }
 
@@ -62,24 +67,63 @@ std::string FrameRecord::write_balls() const {
   return name;
 }
 
+namespace {
+
+// Surfaces gathered into one polydata, turned to the mill's angle, with their index and, with a
+// wear law, the wear depth per node and per triangle.
+struct SurfaceFrame {
+  std::vector<Vec3> nodes;
+  std::vector<geometry::Triangle> tris;
+  std::vector<double> part, node_depth, triangle_depth;
+
+  void add(const geometry::TriangleMesh& m, const Mat3& rot, std::size_t index,
+           const analysis::LinerWear* wear) {
+    const Index base = static_cast<Index>(nodes.size());
+    for (const Vec3& p : m.nodes_m) {
+      nodes.push_back(rot * p);
+      part.push_back(static_cast<double>(index));
+    }
+    for (const auto& t3 : m.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
+    if (!wear) return;
+    const std::vector<double> nd = wear->node_depth_m(index), td = wear->triangle_depth_m(index);
+    node_depth.insert(node_depth.end(), nd.begin(), nd.end());
+    triangle_depth.insert(triangle_depth.end(), td.begin(), td.end());
+  }
+  void write(const std::filesystem::path& path, bool with_wear) const {
+    if (with_wear)
+      io::write_vtp_surface(path, nodes, tris, {{"surface_id", part}, {"wear_depth_m", node_depth}},
+                            {}, {{"wear_depth_m", triangle_depth}});
+    else
+      io::write_vtp_surface(path, nodes, tris, {{"surface_id", part}});
+  }
+};
+
+}  // namespace
+
 // The mill surfaces, turned to the current angle, as one polydata.
 std::string FrameRecord::write_rigid_mill() const {
   const dem::DemSystem& dem = p_.balls->dem();
   const Mat3 rot = rotation_z(dem.wall_angle_rad());
-  std::vector<Vec3> nodes;
-  std::vector<geometry::Triangle> tris;
-  std::vector<double> part;
-  for (std::size_t w = 0; w < dem.walls_body_frame().size(); ++w) {
-    const auto& m = dem.walls_body_frame()[w];
-    const Index base = static_cast<Index>(nodes.size());
-    for (const Vec3& p : m.nodes_m) {
-      nodes.push_back(rot * p);
-      part.push_back(static_cast<double>(w));
-    }
-    for (const auto& t3 : m.triangles) tris.push_back({t3[0] + base, t3[1] + base, t3[2] + base});
-  }
+  const std::optional<analysis::LinerWear> wear =
+      p_.wear ? std::optional<analysis::LinerWear>(p_.wear->summed()) : std::nullopt;
+  SurfaceFrame frame;
+  for (std::size_t w = 0; w < dem.walls_body_frame().size(); ++w)
+    frame.add(dem.walls_body_frame()[w], rot, w, wear ? &*wear : nullptr);
   const std::string name = fmt::format("vtk/mill_{:06}.vtp", frame_);
-  io::write_vtp_surface(p_.folder / name, nodes, tris, {{"surface_id", part}});
+  frame.write(p_.folder / name, wear.has_value());
+  return name;
+}
+
+// The worn surfaces the mill part leaves out, turned to the drive's angle (the FE lining in its
+// reference shape).
+std::string FrameRecord::write_wear(double angle_rad) const {
+  const analysis::LinerWear wear = p_.wear->summed();
+  const std::size_t first = p_.pulp ? 0 : p_.wear->rigid_surfaces();
+  SurfaceFrame frame;
+  for (std::size_t w = first; w < wear.meshes().size(); ++w)
+    frame.add(wear.meshes()[w], rotation_z(angle_rad), w, &wear);
+  const std::string name = fmt::format("vtk/wear_{:06}.vtp", frame_);
+  frame.write(p_.folder / name, true);
   return name;
 }
 

@@ -10,6 +10,7 @@
 #include "millsim/analysis/charge_shape.hpp"
 #include "millsim/analysis/energy_balance.hpp"
 #include "millsim/analysis/impact_histogram.hpp"
+#include "millsim/analysis/liner_wear.hpp"
 #include "millsim/analysis/structure_probes.hpp"
 #include "millsim/analysis/torque_meter.hpp"
 #include "millsim/core/comm.hpp"
@@ -22,6 +23,8 @@
 
 namespace millsim::sim {
 
+class WearRecord;
+
 // What every observer may read: the run's parts (null where the run has none) and its folder.
 struct RunParts {
   const Scenario& scenario;
@@ -33,7 +36,8 @@ struct RunParts {
   StructureSystem* structure = nullptr;
   PulpSystem* pulp = nullptr;
   BallsOnStructure* balls_on_structure = nullptr;
-  std::vector<Part*> all;  // systems first, then couplings: the ledgers' order
+  const WearRecord* wear = nullptr;  // with a wear law
+  std::vector<Part*> all;            // systems first, then couplings: the ledgers' order
 };
 
 // The drive torque at every run step: torque_full.csv, the 100 Hz samples of torque.csv, and the
@@ -150,6 +154,29 @@ class ProbeRecord final : public Observer {
   std::unique_ptr<io::CsvWriter> csv_;
 };
 
+// The wear of the mill's surfaces by the balls over the averaging window (analysis/liner_wear.hpp):
+// wear.csv per surface and lifter, wear_map.csv per triangle, the wear results in summary.json,
+// and the depths the VTK frames carry.
+class WearRecord final : public Observer {
+ public:
+  explicit WearRecord(const RunParts& parts);
+  const char* name() const override { return "wear"; }
+  void observe(double t_s, double angle_rad, bool outer_stepped) override;
+  void finish(double t_s) override;
+  void save(io::ArchiveWriter& a) const override;
+  void load(io::ArchiveReader& a) override;
+  void summarise(nlohmann::json& j) const override;
+  // The wear over every rank's contacts (collective over ranks).
+  analysis::LinerWear summed() const;
+  // Surfaces from this index on are not the rigid walls (the FE lining).
+  std::size_t rigid_surfaces() const { return rigid_surfaces_; }
+
+ private:
+  const RunParts& p_;
+  analysis::LinerWear wear_;
+  std::size_t rigid_surfaces_ = 0;
+};
+
 // The VTK series for ParaView: balls, the mill surfaces turned with the mill (with the pulp's
 // load on them), the pulp and the FE structure, one frame each output.vtk_interval_s.
 class FrameRecord final : public Observer {
@@ -167,6 +194,7 @@ class FrameRecord final : public Observer {
   void write_frame(double t_s);
   std::string write_balls() const;
   std::string write_rigid_mill() const;
+  std::string write_wear(double angle_rad) const;
   std::pair<std::string, std::string> write_pulp() const;
   std::string write_structure(double angle_rad) const;
   const RunParts& p_;
