@@ -220,4 +220,35 @@ void LinerWear::restore(State s) {
   window_s_ = s.window_s;
 }
 
+std::string wear_regions_csv(const LinerWear& wear) {
+  std::string out =
+      "surface,lifter,triangles,area_m2,volume_m3,mass_kg,mean_depth_m,max_depth_m,"
+      "volume_rate_m3_s,max_depth_rate_mm_per_1000h\n";
+  for (const WearRegion& r : wear.regions())
+    out += fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", r.surface,
+                       r.lifter, r.triangles, r.area_m2, r.volume_m3, r.mass_kg, r.mean_depth_m,
+                       r.max_depth_m, r.volume_rate_m3_s, r.max_depth_rate_mm_per_1000h);
+  return out;
+}
+
+std::string wear_map_csv(const LinerWear& w) {
+  std::string out = "surface,lifter,triangle,x_m,y_m,z_m,nx,ny,nz,area_m2,volume_m3,depth_m\n";
+  for (std::size_t s = 0; s < w.meshes().size(); ++s) {
+    const geometry::TriangleMesh& m = w.meshes()[s];
+    const std::vector<double> depth = w.triangle_depth_m(s);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto& tri = m.triangles[t];
+      const Vec3 c = (m.nodes_m[tri[0]] + m.nodes_m[tri[1]] + m.nodes_m[tri[2]]) / 3.0;
+      const Vec3 n = (m.nodes_m[tri[1]] - m.nodes_m[tri[0]])
+                         .cross(m.nodes_m[tri[2]] - m.nodes_m[tri[0]])
+                         .normalized();
+      out +=
+          fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{:.6f},{:.6f},{:.6f},{:.9g},{:.9g},{:.9g}\n",
+                      m.name, w.triangle_lifter(s)[t], t, c.x(), c.y(), c.z(), n.x(), n.y(), n.z(),
+                      w.triangle_area_m2(s, t), w.triangle_volume_m3(s)[t], depth[t]);
+    }
+  }
+  return out;
+}
+
 }  // namespace millsim::analysis

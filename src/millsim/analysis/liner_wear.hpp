@@ -83,4 +83,12 @@ class LinerWear {
 std::vector<int> lifter_of_triangles(const geometry::TriangleMesh& mesh,
                                      bool whole_mesh_is_lifters);
 
+// wear.csv: one row per region (surface,lifter,triangles,area_m2,volume_m3,mass_kg,
+// mean_depth_m,max_depth_m,volume_rate_m3_s,max_depth_rate_mm_per_1000h; lifter -1: the whole
+// surface).
+std::string wear_regions_csv(const LinerWear& wear);
+// wear_map.csv: one row per triangle (surface,lifter,triangle,x_m,y_m,z_m,nx,ny,nz,area_m2,
+// volume_m3,depth_m): its centroid and unit normal into the mill in the body frame, its wear.
+std::string wear_map_csv(const LinerWear& wear);
+
 }  // namespace millsim::analysis
