@@ -75,6 +75,18 @@ struct SweepArgs {
 CLI::App* add_sweep(CLI::App& app, SweepArgs& args);
 int run_sweep(SweepArgs args);
 
+// millsim wear-cycle CASE.toml --cycles N --acceleration A
+struct WearCycleArgs {
+  std::string case_file, out_dir;
+  int cycles = 0;
+  double acceleration = 0.0;
+  int threads = 0;
+  std::vector<std::string> sets;
+  bool no_plots = false, quiet = false;
+};
+CLI::App* add_wear_cycle(CLI::App& app, WearCycleArgs& args);
+int run_wear_cycle(WearCycleArgs args);
+
 // The scenario of run, info and geometry: built from cfg, with --threads (when > 0) and --out
 // (when not empty) applied, and the OpenMP thread count set to its threads.
 sim::Scenario load_scenario(const config::Config& cfg, int threads, const std::string& out_dir);

@@ -26,6 +26,7 @@ int millsim_main(int argc, char** argv) {
   KeysArgs keys_args;
   VerifyArgs verify_args;
   SweepArgs sweep_args;
+  WearCycleArgs wear_cycle_args;
   // In this order in --help.
   const CLI::App* run = add_run(app, run_args);
   const CLI::App* info = add_info(app, info_args);
@@ -34,6 +35,7 @@ int millsim_main(int argc, char** argv) {
   const CLI::App* keys = add_keys(app, keys_args);
   const CLI::App* verify = add_verify(app, verify_args);
   const CLI::App* sweep = add_sweep(app, sweep_args);
+  const CLI::App* wear_cycle = add_wear_cycle(app, wear_cycle_args);
 
   try {
     app.parse(argc, argv);
@@ -51,6 +53,7 @@ int millsim_main(int argc, char** argv) {
           "(docs/parallel.md)");
     if (*keys) return run_keys(keys_args);
     if (*sweep) return run_sweep(sweep_args);
+    if (*wear_cycle) return run_wear_cycle(wear_cycle_args);
     if (*verify) return run_verify(verify_args);
     if (*post) return run_post(post_args);
     if (*info) return run_info(info_args);

@@ -140,6 +140,10 @@ void add_mill_keys(Schema& s) {
   s.add(real("mill.lifters.face_angle_deg", "0.0", "deg", 0.0, 80.0,
              "Trapezoidal lifters: angle of each side face from the radial direction.", false,
              true));
+  s.add(real("mill.lifters.facet_size_m", "0.0", "m", 0.0, 1.0,
+             "Largest width of the lifters' triangles across the bar's section (along the drum "
+             "they are ten times longer). 0: each face of a bar is one quad. A wear profile along "
+             "the faces (`[wear]`, `millsim wear-cycle`) needs a few millimetres."));
   s.add(real("mill.lifters.first_angle_deg", "0.0", "deg", -360.0, 360.0,
              "Angular position of the first lifter's centre line at t = 0, about +z from +x."));
   add_material(s, "mill.material", "liner and lifters");

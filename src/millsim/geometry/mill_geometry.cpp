@@ -220,6 +220,57 @@ void build_end_wall(MeshBuilder& builder, double radius_m, double z_m, int facet
   }
 }
 
+// One lifter bar with its exposed faces divided into triangles no wider than facet_m across the
+// section and ten times that along the drum: section corners c (tangential offset u, distance v
+// in from the shell, round the section from base left to base right), end caps fanned from the
+// section's centroid.
+void build_fine_bar(MeshBuilder& builder, const LifterSpec& lifter, double radius_m,
+                    double length_m, const Vec3& e_r, const Vec3& e_t, const double (&u)[4],
+                    const double (&v)[4]) {
+  const Vec3 e_z = Vec3::UnitZ();
+  const auto divisions = [](double length, double size) {
+    return std::max(1, static_cast<int>(std::ceil(length / size - 1e-9)));
+  };
+  // The section's points, corners included, and the outward normal of the face each one starts.
+  std::vector<std::pair<double, double>> section;
+  std::vector<Vec3> face_normal;
+  const Vec3 face_out[3] = {-e_t, -e_r, e_t};  // trailing side, top, leading side
+  for (int f = 0; f < 3; ++f) {
+    const int n = divisions(std::hypot(u[f + 1] - u[f], v[f + 1] - v[f]), lifter.facet_size_m);
+    for (int k = 0; k < n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      section.emplace_back(u[f] + s * (u[f + 1] - u[f]), v[f] + s * (v[f + 1] - v[f]));
+      face_normal.push_back(face_out[f]);
+    }
+  }
+  section.emplace_back(u[3], v[3]);
+  const int nz = divisions(length_m, 10.0 * lifter.facet_size_m);
+  const auto point = [&](std::size_t i, double z_m) {
+    return (radius_m - section[i].second) * e_r + section[i].first * e_t + z_m * e_z;
+  };
+  std::vector<std::vector<Index>> station(static_cast<std::size_t>(nz + 1));
+  for (int j = 0; j <= nz; ++j)
+    for (std::size_t i = 0; i < section.size(); ++i)
+      station[j].push_back(builder.add_node(point(i, length_m * j / nz)));
+  for (int j = 0; j < nz; ++j)
+    for (std::size_t i = 0; i + 1 < section.size(); ++i)
+      builder.add_quad(station[j][i], station[j][i + 1], station[j + 1][i + 1], station[j + 1][i],
+                       face_normal[i]);
+  // Caps: the section fanned from its centroid at z = 0 and z = L (the base edge closes it).
+  double cu = 0.0, cv = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    cu += 0.25 * u[c];
+    cv += 0.25 * v[c];
+  }
+  for (int j : {0, nz}) {
+    const double z_m = length_m * j / nz;
+    const Index centre = builder.add_node((radius_m - cv) * e_r + cu * e_t + z_m * e_z);
+    const std::size_t n = section.size();
+    for (std::size_t i = 0; i < n; ++i)
+      builder.add_triangle(centre, station[j][i], station[j][(i + 1) % n], j == 0 ? -e_z : e_z);
+  }
+}
+
 void build_lifters(TriangleMesh& lifters, const LifterSpec& lifter, double radius_m,
                    double length_m) {
   lifters.name = "lifters";
@@ -236,6 +287,10 @@ void build_lifters(TriangleMesh& lifters, const LifterSpec& lifter, double radiu
     // the section: base left, top left, top right, base right.
     const double u[4] = {-half_base_m, -half_top_m, half_top_m, half_base_m};
     const double v[4] = {0.0, lifter.height_m, lifter.height_m, 0.0};
+    if (lifter.facet_size_m > 0.0) {
+      build_fine_bar(builder, lifter, radius_m, length_m, e_r, e_t, u, v);
+      continue;
+    }
     Index node[2][4];
     for (int end = 0; end < 2; ++end) {
       const double z_m = end == 0 ? 0.0 : length_m;

@@ -23,6 +23,9 @@ struct LifterSpec {
   double width_m = 0.0;         // at the base, on the shell
   double face_angle_deg = 0.0;  // trapezoidal only: side face from the radial direction, 0 = square
   double first_angle_deg = 0.0;  // centre of lifter 0, from +x about +z
+  // > 0: the bars' faces in triangles at most this wide across the section and ten times as long
+  // along the drum (a wear profile needs them); 0: each face one quad.
+  double facet_size_m = 0.0;
 };
 
 struct DrumSpec {

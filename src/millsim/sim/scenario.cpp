@@ -169,6 +169,7 @@ void read_mill(const config::Config& c, Scenario& s) {
   l.width_m = c.real("mill.lifters.width_m");
   l.face_angle_deg = c.real("mill.lifters.face_angle_deg");
   l.first_angle_deg = c.real("mill.lifters.first_angle_deg");
+  l.facet_size_m = c.real("mill.lifters.facet_size_m");
   const double radius = 0.5 * s.drum.inner_diameter_m;
   if (l.count > 0 && l.height_m >= 0.5 * radius)
     throw InputError("mill.lifters.height_m", num(l.height_m),
