@@ -10,6 +10,14 @@
 // contact history) and runs it for the same number of steps at a given thread count, recording
 // block means of the drive torque exactly as the deck's fix ave/time does and timing the steps.
 // compare.sh runs the two codes back to back; report.py post-processes both identically.
+// `run --set key=value` (repeatable) applies on top of the export's scenario and overrides; for
+// the wear comparison (wear_compare.sh) --set wear.model=finnie --set wear.finnie_form=liggghts
+// --set wear.finnie_coefficient_per_Pa=K. With a wear law on, every step's wall wear is booked
+// per triangle (analysis::LinerWear) and wear_map.csv and wear.csv are written to --out;
+// --wear-series-steps N also writes wear_series.csv, the cumulative worn volume per surface and
+// lifter bar every N steps; --wear-edges-as-liggghts books contacts on a shared edge or corner of
+// a faceted wall on the triangle LIGGGHTS 3.8 gives it (liggghts_edge_owner.hpp), so that the
+// per-triangle maps compare face by face. Without a wear law the timed loop does no wear work.
 #include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
@@ -22,11 +30,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../driven_mill.hpp"
+#include "liggghts_edge_owner.hpp"
+#include "millsim/analysis/liner_wear.hpp"
 #include "millsim/config/config.hpp"
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
@@ -34,6 +45,7 @@
 #include "millsim/core/rotation.hpp"
 #include "millsim/dem/contact_law.hpp"
 #include "millsim/geometry/stl.hpp"
+#include "millsim/io/files.hpp"
 #include "millsim/io/json_file.hpp"
 #include "millsim/sim/scenario.hpp"
 #include "millsim/sim/simulation.hpp"
@@ -351,14 +363,26 @@ struct RunOptions {
   fs::path export_dir;
   fs::path out_dir;  // empty: export_dir
   int threads = 1;
-  long long steps = 0;  // 0: run_steps of the export
+  long long steps = 0;              // 0: run_steps of the export
+  std::vector<std::string> sets;    // on top of the export's overrides
+  long long wear_series_steps = 0;  // > 0: wear_series.csv every this many steps
+  bool wear_edges_as_liggghts = false;
 };
+
+// wear_series.csv rows: the cumulative worn volume of every surface and lifter bar at one step.
+void append_wear_series(const millsim::analysis::LinerWear& wear, long long step, double time_s,
+                        std::string& csv) {
+  for (const millsim::analysis::WearRegion& r : wear.regions())
+    csv +=
+        fmt::format("{},{},{},{},{}\n", step, num(time_s), r.surface, r.lifter, num(r.volume_m3));
+}
 
 // Restarts from the exported data file and runs `steps` steps at `threads` threads, recording
 // block means of the drive torque (the blocks of the deck's fix ave/time) and timing the steps.
 int run_from_export(const RunOptions& o) {
   const nlohmann::json info = millsim::io::read_json(o.export_dir / "export.json");
-  const std::vector<std::string> sets = info.at("overrides").get<std::vector<std::string>>();
+  std::vector<std::string> sets = info.at("overrides").get<std::vector<std::string>>();
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   const millsim::sim::Simulation sim(load_scenario(info.at("scenario").get<std::string>(), sets));
   const BallState state = read_data_file(o.export_dir / "balls.data");
   const auto& radii = sim.dem().balls().radius_m;
@@ -380,6 +404,17 @@ int run_from_export(const RunOptions& o) {
   millsim::set_thread_count(o.threads);
   DrivenMill mill(sim, info.at("export_step").get<long long>(), state.position_m,
                   state.velocity_m_s, state.omega_rad_s);
+  // Steps 1..steps are booked, as LIGGGHTS books its wear at steps 1..N of its run.
+  std::optional<millsim::analysis::LinerWear> wear;
+  std::optional<millsim::bench::LiggghtsEdgeOwner> edge_owner;
+  std::vector<millsim::dem::WallWear> rebooked;
+  std::string wear_series = "step,time_s,surface,lifter,volume_m3\n";
+  if (sim.scenario().wear.on()) {
+    wear.emplace(mill.dem().walls_body_frame(), std::vector<std::string>{"liner"},
+                 sim.scenario().liner_material.density_kg_m3);
+    if (o.wear_edges_as_liggghts) edge_owner.emplace(mill.dem().walls_body_frame());
+  }
+  const double dt = mill.dem().dt_s();
   std::vector<std::pair<double, double>> blocks;
   blocks.reserve(static_cast<std::size_t>(steps / sample_steps + 1));
   double block_sum = 0.0, contacts = 0.0;
@@ -390,6 +425,18 @@ int run_from_export(const RunOptions& o) {
     mill.advance(1);
     block_sum += mill.dem().drive_torque_Nm();
     contacts += static_cast<double>(mill.dem().pair_contacts() + mill.dem().wall_contacts());
+    if (wear) {
+      if (edge_owner) {
+        rebooked = mill.dem().wall_wear();
+        edge_owner->rebook(rebooked);
+        wear->add(rebooked);
+      } else {
+        wear->add(mill.dem().wall_wear());
+      }
+      wear->add_time(dt);
+      if (o.wear_series_steps > 0 && (k + 1) % o.wear_series_steps == 0)
+        append_wear_series(*wear, k + 1, mill.time_s(), wear_series);
+    }
     if (++in_block == sample_steps) {
       blocks.emplace_back(mill.time_s(), block_sum / sample_steps);
       block_sum = 0.0;
@@ -424,6 +471,22 @@ int run_from_export(const RunOptions& o) {
   j["start_time_s"] = info.at("export_time_s");
   j["end_time_s"] = mill.time_s();
   j["torque_file"] = torque_name;
+  j["overrides"] = sets;
+  if (wear) {
+    millsim::io::write_file_atomic(out_dir / "wear_map.csv",
+                                   millsim::analysis::wear_map_csv(*wear));
+    millsim::io::write_file_atomic(out_dir / "wear.csv",
+                                   millsim::analysis::wear_regions_csv(*wear));
+    if (o.wear_series_steps > 0)
+      millsim::io::write_file_atomic(out_dir / "wear_series.csv", wear_series);
+    j["wear_volume_m3"] = wear->total_volume_m3();
+    j["wear_window_s"] = wear->window_s();
+    if (edge_owner) {
+      j["wear_on_edges_m3"] = edge_owner->on_edges_m3();
+      j["wear_on_corners_m3"] = edge_owner->on_corners_m3();
+      j["wear_moved_to_liggghts_owner_m3"] = edge_owner->moved_m3();
+    }
+  }
   millsim::io::write_json_atomic(out_dir / fmt::format("millsim_run_t{}.json", o.threads), j);
   std::cerr << fmt::format(
       "millsim at {} thread(s): {} steps in {:.1f} s ({:.1f} s CPU), {:.3g} "
@@ -465,7 +528,18 @@ int main(int argc, char** argv) {
   run->add_option("--threads", r.threads, "OpenMP threads")->capture_default_str();
   run->add_option("--steps", r.steps, "Steps to run (default: the export's run_steps)");
   run->add_option("--out", r.out_dir,
-                  "Folder for the torque and timing files (default: export_dir)");
+                  "Folder for the torque, timing and wear files (default: export_dir)");
+  run->add_option("--set", r.sets,
+                  "Override a scenario key on top of the export's: --set key=value (repeatable), "
+                  "e.g. wear.model=finnie");
+  run->add_option("--wear-series-steps", r.wear_series_steps,
+                  "With a wear law: write wear_series.csv, the cumulative worn volume per surface "
+                  "and lifter bar, every this many steps (0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  run->add_flag("--wear-edges-as-liggghts", r.wear_edges_as_liggghts,
+                "Book wear on a shared edge or corner of a faceted wall on the triangle LIGGGHTS "
+                "3.8 makes it active on (the higher-numbered), not millsim's");
 
   CLI11_PARSE(app, argc, argv);
   try {
