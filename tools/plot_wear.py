@@ -158,35 +158,58 @@ def plot_cycles(folder, png_profiles, png_power):
     fig.savefig(png_power, dpi=120)
     plt.close(fig)
 
-    # The section of each bar at mid-length, cycle by cycle, in the bar's frame.
+    sections = bar_sections(folder, profiles)
+    centres = sorted({c for _, c, _ in sections})
+    n_cycles = 1 + max(k for k, _, _ in sections)
+    fig, axes = plt.subplots(1, len(centres), figsize=(3 * len(centres), 3.4), squeeze=False)
+    for k, c, seg in sections:
+        i = centres.index(c)
+        axes[0][i].plot(seg[0::2], seg[1::2], color=plt.cm.viridis(k / max(1, n_cycles - 1)), lw=1)
+    for i, c in enumerate(centres):
+        axes[0][i].set_title(f"bar at {c}°", fontsize=9)
+        axes[0][i].set_aspect("equal")
+        axes[0][i].set_xlabel("along the turning (mm)")
+    axes[0][0].set_ylabel("in from the shell (mm)")
+    fig.suptitle(f"Lifter sections at mid-length, cycles 0–{n_cycles - 1} (dark to light)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png_profiles, dpi=120)
+    plt.close(fig)
+
+
+def bar_sections(folder, profiles):
+    """(cycle, bar centre in degrees, [u0, v0, u1, v1] in mm) of each segment of the bars'
+    sections at mid-length, in each bar's frame: from sections.csv, or cut from the cycles'
+    liner.stl files and written there (the validation cache keeps the small file only)."""
+    path = os.path.join(folder, "sections.csv")
+    if os.path.exists(path):
+        return [(int(r["cycle"]), int(r["bar_deg"]),
+                 [float(r[k]) for k in ("u0_mm", "v0_mm", "u1_mm", "v1_mm")])
+                for r in read_rows(path)]
     stls = sorted(d for d in os.listdir(folder) if d.startswith("cycle_")
                   and os.path.exists(os.path.join(folder, d, "liner.stl")))
     first = read_stl(os.path.join(folder, stls[0], "liner.stl"))
     z_mid = 0.5 * (first[:, :, 2].min() + first[:, :, 2].max())
     R = np.hypot(first[:, :, 0], first[:, :, 1]).max()
     centres = sorted({round(float(r["centre_angle_deg"])) for r in profiles if r["cycle"] == "0"})
-    fig, axes = plt.subplots(1, len(centres), figsize=(3 * len(centres), 3.4), squeeze=False)
-    for k, d in enumerate(stls):
-        segs = section(read_stl(os.path.join(folder, d, "liner.stl")), z_mid)
-        for i, c in enumerate(centres):
-            cr = math.radians(c)
-            er, et = np.array([math.cos(cr), math.sin(cr)]), np.array([-math.sin(cr), math.cos(cr)])
-            for s in segs:
+    out = []
+    for d in stls:
+        k = int(d.split("_")[1])
+        for s in section(read_stl(os.path.join(folder, d, "liner.stl")), z_mid):
+            for c in centres:
+                cr = math.radians(c)
+                er = np.array([math.cos(cr), math.sin(cr)])
+                et = np.array([-math.sin(cr), math.cos(cr)])
                 uv = [(p[:2] @ et, R - p[:2] @ er) for p in s]
                 # The bar and the shell beside it, not the far side of the mill.
                 if max(abs(u) for u, _ in uv) < 0.02 and all(-0.003 < v < 0.05 for _, v in uv):
-                    axes[0][i].plot([1e3 * u for u, _ in uv], [1e3 * v for _, v in uv],
-                                    color=plt.cm.viridis(k / max(1, len(stls) - 1)), lw=1)
-    for i, c in enumerate(centres):
-        axes[0][i].set_title(f"bar at {c}°", fontsize=9)
-        axes[0][i].set_aspect("equal")
-        axes[0][i].set_xlabel("along the turning (mm)")
-    axes[0][0].set_ylabel("in from the shell (mm)")
-    fig.suptitle(f"Lifter sections at mid-length, cycles 0–{len(stls) - 1} (dark to light)",
-                 fontsize=10)
-    fig.tight_layout()
-    fig.savefig(png_profiles, dpi=120)
-    plt.close(fig)
+                    out.append((k, c, [1e3 * uv[0][0], 1e3 * uv[0][1], 1e3 * uv[1][0],
+                                       1e3 * uv[1][1]]))
+    with open(path, "w") as f:
+        f.write("cycle,bar_deg,u0_mm,v0_mm,u1_mm,v1_mm\n")
+        for k, c, seg in out:
+            f.write(f"{k},{c}," + ",".join(f"{x:.6f}" for x in seg) + "\n")
+    return out
 
 
 def main():

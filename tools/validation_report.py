@@ -57,6 +57,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # its sibling modules, imported
+import validation_wear  # noqa: E402  (the liner-wear section, from validation/wear/)
+
 DPI = 100
 SYSTEMS = ["DEM", "FEM", "DEM–FEM", "SPH", "SPH–DEM", "SPH–FEM", "mill", "other"]
 # Test suite name prefix -> system, first match wins (the longer prefixes first).
@@ -1128,6 +1131,7 @@ def main(argv=None):
 
     outcomes = []
     studies_section(page, args.studies_dir, outcomes)
+    validation_wear.wear_section(page, outcomes)
 
     page.add("## What millsim gets right and where it is uncertain", "")
     if tests:

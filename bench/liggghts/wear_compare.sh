@@ -12,6 +12,7 @@
 #   3. millsim_export_liggghts run with MILLSIM_WEAR_ARGS (the same Finnie form and k): wear_map.csv,
 #      wear.csv (and with WEAR_DUMP_STEPS wear_series.csv) in OUT_DIR/millsim_wear.
 #   4. wear_report.py: totals, ratios, profiles (wear_comparison.json, wear_*.png in OUT_DIR).
+#      For a profile along the lifters' faces, divide them: SETS="mill.lifters.facet_size_m=0.002".
 # If step 3 fails or writes no wear_map.csv, the report covers LIGGGHTS only and the script exits
 # with status 1.
 #
@@ -129,7 +130,8 @@ fi
 echo "== report"
 "$PY" "$HERE/wear_report.py" "$OUT" --liggghts "$LIG_DIR" --millsim "$MS_DIR" \
   --json "$OUT/wear_comparison.json" --plots "$OUT/wear"
-echo "outputs: $OUT/wear_comparison.json, $OUT/wear_lifter_profile.png, $OUT/wear_shell_angle.png"
+echo "outputs: $OUT/wear_comparison.json, $OUT/wear_lifter_profile.png, $OUT/wear_lifter_section.png," \
+  "$OUT/wear_shell_angle.png"
 if [[ "$ms_ok" != "1" ]]; then
   die "the millsim run ($EXPORTER run ... $MILLSIM_WEAR_ARGS) did not write $MS_DIR/wear_map.csv" \
     "(see $MS_DIR/screen.txt): the report above is LIGGGHTS only"

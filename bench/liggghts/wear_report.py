@@ -14,6 +14,15 @@ Usage: wear_report.py EXPORT_DIR [--liggghts DIR] [--millsim DIR] [--json OUT.js
   --millsim    folder with millsim's wear_map.csv (default EXPORT_DIR/millsim_wear; absent: the
                LIGGGHTS side only), and its wear_series.csv and millsim_run_t*.json if written
   --from-step  subtract LIGGGHTS' wear at this step (a wear_series_* dump) to skip a start-up window
+  --plots      PREFIX_lifter_profile.png (the leading faces' mean depth over the height above the
+               shell), PREFIX_lifter_section.png (round the bars' section: trailing face up, top,
+               leading face down), PREFIX_shell_angle.png (over the shell's angle, and folded over
+               the lifter spacing), each code's points and the ratio millsim / LIGGGHTS
+Profiles: one bin per strip of the mesh (the distinct vertex positions along the profile; see
+mill.lifters.facet_size_m: an undivided face is a single bin), positions in each bar's frame (height
+= distance in from the shell along the bar's centre line). Error bars: the standard error of the
+mean over the bars (shell: over the sectors between them); with series dumps, LIGGGHTS' error from
+its intervals is in the JSON as well (depth_sigma_series_m; millsim's series has totals only).
 Needs numpy (and matplotlib for the plots): run with /usr/bin/python3.
 """
 import argparse
@@ -61,6 +70,23 @@ def read_mesh_vtk(path):
     if len(points) != ncell:
         raise SystemExit(f"wear_report.py: {path}: {len(points)} triangles, {ncell} cells")
     return points, arrays
+
+
+def ball_diameters(path):
+    """Diameters (m) of the balls in a read_data file of atom_style granular (id type d rho x y z)."""
+    lines = open(path).read().splitlines()
+    i = next(k for k, line in enumerate(lines) if line.strip() == "Atoms")
+    d = []
+    for line in lines[i + 1:]:
+        f = line.split()
+        if not f:
+            if d:
+                break
+            continue
+        if not f[0].lstrip("-").isdigit():
+            break
+        d.append(float(f[2]))
+    return np.array(d)
 
 
 def rot_z(angle):
@@ -240,24 +266,85 @@ def lifter_faces(centroid, normal):
     return face
 
 
-def binned_depth(x, area, volume, edges, group=None):
-    """Mean worn depth (sum of volumes / sum of areas) of the triangles in each bin of x, and with
-    group (e.g. the lifter of each triangle) the same per group."""
+def binned_depth(x, area, volume, edges, group=None, series=None):
+    """Mean worn depth (sum of volumes / sum of areas) of the triangles in each bin of x. With group
+    (the lifter bar or shell sector of each triangle) the same per group, and the standard error of
+    the bin's depth from the scatter of the groups' depths (sd / sqrt(groups)). With series (the
+    cumulative volume of every triangle at the series dumps, [(step, volumes)] from step 0 to the
+    last) the error of the bin's depth from the scatter of its increments between the dumps,
+    sqrt(intervals) sd(increments) / area, as interval_statistics does for the totals."""
     idx = np.digitize(x, edges) - 1
     out = []
     for b in range(len(edges) - 1):
         sel = idx == b
         if sel.any():
+            a = area[sel].sum()
             row = {"lo": float(edges[b]), "hi": float(edges[b + 1]), "x_mean": float(np.mean(x[sel])),
-                   "triangles": int(sel.sum()), "area_m2": float(area[sel].sum()),
-                   "volume_m3": float(volume[sel].sum()), "depth_m": float(volume[sel].sum() / area[sel].sum())}
+                   "triangles": int(sel.sum()), "area_m2": float(a),
+                   "volume_m3": float(volume[sel].sum()), "depth_m": float(volume[sel].sum() / a)}
             if group is not None:
                 row["depth_by_group_m"] = {}
                 for g in np.unique(group[sel]):
                     in_g = sel & (group == g)
                     row["depth_by_group_m"][int(g)] = float(volume[in_g].sum() / area[in_g].sum())
+                d = list(row["depth_by_group_m"].values())
+                if len(d) >= 2:
+                    row["depth_sem_groups_m"] = float(np.std(d, ddof=1) / math.sqrt(len(d)))
+            if series is not None and len(series) >= 4:
+                inc = np.diff([v[sel].sum() for _, v in series])
+                row["depth_sigma_series_m"] = float(math.sqrt(len(inc)) * np.std(inc, ddof=1) / a)
             out.append(row)
     return out
+
+
+def strip_edges(values, tol=1e-6):
+    """The distinct values (m) of the vertices' coordinate along a profile: the strip boundaries,
+    merged where closer than tol (float noise of the STL's 9 digits)."""
+    v = np.sort(np.asarray(values, float).ravel())
+    keep = [v[0]]
+    for x in v[1:]:
+        if x - keep[-1] > tol:
+            keep.append(x)
+    return np.array(keep)
+
+
+def bar_frame(points, lifter, centres_rad, R):
+    """(u, v) of points (n, 3) or (n, k, 3) on the lifter bars numbered lifter (n): u along the
+    turning from the bar's centre line, v in from the shell along the bar's centre line (the
+    frame of build_fine_bar: point = (R - v) e_r + u e_t + z e_z)."""
+    c = np.array([centres_rad[int(k)] for k in lifter])
+    er = np.stack([np.cos(c), np.sin(c)], axis=-1)
+    et = np.stack([-np.sin(c), np.cos(c)], axis=-1)
+    if points.ndim == 3:
+        er, et = er[:, None, :], et[:, None, :]
+    return (points[..., :2] * et).sum(-1), R - (points[..., :2] * er).sum(-1)
+
+
+def section_corners(u, v, face):
+    """The corners of the bars' section from the vertices' (u, v) (n, 3) of their faces: base and
+    top of the trailing face, top and base of the leading face; and the faces' lengths."""
+    def ends(f):
+        uu, vv = u[face == f].ravel(), v[face == f].ravel()
+        lo, hi = np.argmin(vv), np.argmax(vv)
+        return np.array([uu[lo], vv[lo]]), np.array([uu[hi], vv[hi]])
+    bl, tl = ends("trailing")
+    br, tr = ends("leading")
+    c = {"trailing_base": bl, "trailing_top": tl, "leading_top": tr, "leading_base": br}
+    lengths = {"trailing": float(np.linalg.norm(tl - bl)), "top": float(np.linalg.norm(tr - tl)),
+               "leading": float(np.linalg.norm(br - tr))}
+    return c, lengths
+
+
+def section_position(u, v, face, corners, lengths):
+    """Position round the section (m): up the trailing face from its base, over the top, down the
+    leading face to its base; NaN on the end caps."""
+    p = np.stack([u, v], axis=-1)
+    face = np.broadcast_to(face if np.ndim(u) == 1 else face[:, None], np.shape(u))
+    dist = lambda c: np.linalg.norm(p - corners[c], axis=-1)
+    return np.where(face == "trailing", dist("trailing_base"),
+                    np.where(face == "top", lengths["trailing"] + dist("trailing_top"),
+                             np.where(face == "leading", lengths["trailing"] + lengths["top"]
+                                      + dist("leading_top"), np.nan)))
 
 
 def shell_angle_deg(centroid):
@@ -272,10 +359,12 @@ def main():
     ap.add_argument("--liggghts", help="LIGGGHTS run folder (default EXPORT_DIR/liggghts_wear_np1)")
     ap.add_argument("--millsim", help="millsim run folder with wear_map.csv (default EXPORT_DIR/millsim_wear)")
     ap.add_argument("--from-step", type=int, default=0, help="LIGGGHTS: count wear from this step on")
-    ap.add_argument("--height-bins", type=int, default=6, help="bins over the lifter height (default 6)")
+    ap.add_argument("--height-bins", type=int, default=0,
+                    help="equal bins over the lifter height (default 0: one bin per strip of the mesh)")
     ap.add_argument("--shell-bin-deg", type=float, default=2.0, help="shell angle bin width (default 2)")
     ap.add_argument("--json", help="write the results here")
-    ap.add_argument("--plots", help="PNG prefix: PREFIX_lifter_profile.png, PREFIX_shell_angle.png")
+    ap.add_argument("--plots", help="PNG prefix: PREFIX_lifter_profile.png, PREFIX_lifter_section.png, "
+                    "PREFIX_shell_angle.png")
     a = ap.parse_args()
     d = a.export_dir
     info = json.load(open(os.path.join(d, "export.json")))
@@ -302,20 +391,36 @@ def main():
     _, shell_verts = read_stl(os.path.join(d, "shell.stl"))
     R = float(np.median(np.hypot(shell_verts[..., 0], shell_verts[..., 1])))
     window_s = (step - a.from_step) * info["dt_s"]
-    res = {"export_dir": os.path.abspath(d), "liggghts_dir": os.path.abspath(lig_dir),
-           "millsim_file": os.path.abspath(ms_file) if ms else None,
+    # Paths relative to the export folder and the scenario's to the repository: no machine paths
+    # in the JSON, which validation/wear/liggghts/ keeps.
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    scenario = os.path.abspath(info.get("scenario", ""))
+    res = {"export_dir": os.path.basename(os.path.abspath(d)),
+           "scenario": os.path.relpath(scenario, root) if scenario.startswith(root + os.sep) else
+           os.path.basename(scenario), "overrides": info.get("overrides", []),
+           "balls": info.get("balls"), "speed_rpm": info.get("speed_rpm"),
+           "liggghts_dir": os.path.relpath(os.path.abspath(lig_dir), os.path.abspath(d)),
+           "millsim_file": os.path.relpath(os.path.abspath(ms_file), os.path.abspath(d)) if ms else None,
            "liggghts_steps": [a.from_step, step], "window_s": window_s,
            "revolutions": window_s * info["omega_rad_s"] / (2 * math.pi), "shell_radius_m": R,
            "liggghts_meshes": {s: lig[s]["stl"] for s in lig}, "checks": checks, "totals_m3": {},
            "ratio_millsim_over_liggghts": {}}
 
     # LIGGGHTS' totals at its series dumps (-var wear_dump_steps): how steadily the wear grows.
+    # And per triangle (STL order) from step 0 to the last step, for the errors of the profiles.
     series = {}
+    tri_series = {}
     for s in SURFACES:
         files = dump_files(lig_dir, f"wear_series_{s}")
         for st in sorted(files):
             _, arr = read_mesh_vtk(files[st])
             series.setdefault(st, {})[s] = float((arr["wear"] * arr["area"]).sum())
+            if s in lig and 0 < st < step and not a.from_step:
+                order = np.argsort(arr["meshid"].astype(int))
+                tri_series.setdefault(s, []).append((st, (arr["wear"] * arr["area"])[order]))
+    for s, ts in tri_series.items():
+        ts.insert(0, (0, np.zeros_like(lig[s]["volume_m3"])))
+        ts.append((step, lig[s]["volume_m3"]))
     res["liggghts_series_m3"] = [dict(step=st, **v) for st, v in sorted(series.items())]
     ms_series = millsim_series(os.path.join(ms_dir, "wear_series.csv")) if ms else {}
     res["millsim_series_m3"] = [dict(step=st, **v) for st, v in sorted(ms_series.items())]
@@ -356,50 +461,111 @@ def main():
         if "liggghts" in row and "millsim" in row and row["liggghts"] != 0.0:
             res["ratio_millsim_over_liggghts"][s] = row["millsim"] / row["liggghts"]
 
-    # Lifters: faces, leading-face profile over the height above the shell.
+    # Lifters: faces, the leading face's profile over the height above the shell and the profile
+    # round the section, in bins of the mesh's strips (the distinct vertex positions along them).
     codes = {}
     if "lifters" in lig:
         lt = lig["lifters"]
-        codes["liggghts"] = dict(lt, lifter=lifter_components(lt["verts_body_m"]))
-        h = float(  # lifter height: the top's vertices
-            R - np.hypot(lt["verts_body_m"][..., 0], lt["verts_body_m"][..., 1]).min())
+        codes["liggghts"] = dict(lt, lifter=lifter_components(lt["verts_body_m"]),
+                                 series=tri_series.get("lifters"))
     if "lifters" in ms and "lifters" in lig:
-        codes["millsim"] = ms["lifters"]
+        codes["millsim"] = dict(ms["lifters"], series=None)
     if "millsim" in codes and len(codes["millsim"]["lifter"]) == len(codes["liggghts"]["lifter"]):
         checks["lifter_numbering_agrees"] = bool(np.array_equal(codes["millsim"]["lifter"],
                                                                 codes["liggghts"]["lifter"]))
     res["lifters"] = {}
-    edges = np.linspace(0.0, h, a.height_bins + 1) if codes else None
+    geo = None
+    if codes:
+        # The bars' frame and section from LIGGGHTS' STL: its vertices, bar centres and faces.
+        g = codes["liggghts"]
+        centres = {int(k): math.radians(mean_angle_deg(g["verts_body_m"][g["lifter"] == k].reshape(-1, 3)))
+                   for k in np.unique(g["lifter"])}
+        g_face = lifter_faces(g["centroid_m"], g["normal"])
+        vu, vv = bar_frame(g["verts_body_m"], g["lifter"], centres, R)
+        corners, lengths = section_corners(vu, vv, g_face)
+        s_vert = section_position(vu, vv, g_face, corners, lengths)
+        h = float(max(corners["trailing_top"][1], corners["leading_top"][1]))
+        height_edges = (strip_edges(vv[g_face == "leading"]) if a.height_bins == 0 else
+                        np.linspace(0.0, h, a.height_bins + 1))
+        # One set of edges per face, so that no bin straddles a corner.
+        section_edges = strip_edges(np.concatenate([s_vert[g_face == f].ravel()
+                                                    for f in ("trailing", "top", "leading")]))
+        geo = {"height_m": h, "face_lengths_m": lengths,
+               "corners_uv_m": {k: [float(x) for x in c] for k, c in corners.items()},
+               "bar_centre_deg": [math.degrees(centres[k]) for k in sorted(centres)],
+               "height_bins_m": [float(x) for x in height_edges],
+               "section_bins_m": [float(x) for x in section_edges]}
+        # The lowest point of an upright side face (u constant) that the smallest ball can touch
+        # while it rests on the shell: its centre at R - r from the axis and r from the face, the
+        # contact at the centre's height. Below it a face is worn only by balls lifted off the shell.
+        bp = os.path.join(d, "balls.data")
+        if os.path.exists(bp):
+            r = float(ball_diameters(bp).min()) / 2.0
+            geo["ball_radius_min_m"] = r
+            for f, base in (("leading", "leading_base"), ("trailing", "trailing_base")):
+                top = corners[f + "_top"]
+                if abs(top[0] - corners[base][0]) < 1e-6:
+                    q = (R - r) ** 2 - (abs(top[0]) + r) ** 2
+                    if q > 0:
+                        geo[f"{f}_lowest_contact_m"] = float(R - math.sqrt(q))
+        res["lifter_geometry"] = geo
     for code, c in codes.items():
         face = lifter_faces(c["centroid_m"], c["normal"])
-        height = R - np.hypot(c["centroid_m"][:, 0], c["centroid_m"][:, 1])
+        cc = centres
+        if code != "liggghts" and not checks.get("lifter_numbering_agrees"):
+            # Its own bars' centres, from the mean of their centroids (on the centre line of a
+            # mesh symmetric about it).
+            cc = {int(k): math.radians(mean_angle_deg(c["centroid_m"][c["lifter"] == k]))
+                  for k in np.unique(c["lifter"])}
+        cu, cv = bar_frame(c["centroid_m"], c["lifter"], cc, R)
+        s_pos = section_position(cu, cv, face, corners, lengths)
         total = float(c["volume_m3"].sum())
         by_face = {f: float(c["volume_m3"][face == f].sum())
                    for f in ("leading", "top", "trailing", "cap", "other")}
+        depth_by_face = {f: float(c["volume_m3"][face == f].sum() / c["area_m2"][face == f].sum())
+                         for f in ("leading", "top", "trailing", "cap") if (face == f).any()}
         lead = face == "leading"
+        side = np.isfinite(s_pos)
+        ser = lambda sel: None if c["series"] is None else [(st, v[sel]) for st, v in c["series"]]
         per_lifter = {int(k): float(c["volume_m3"][c["lifter"] == k].sum()) for k in np.unique(c["lifter"])}
         angles = [mean_angle_deg(c["centroid_m"][c["lifter"] == k]) for k in np.unique(c["lifter"])]
         res["lifters"][code] = {
             "angle_deg": angles,
             "volume_by_face_m3": by_face,
             "fraction_by_face": {f: (v / total if total else float("nan")) for f, v in by_face.items()},
+            "mean_depth_by_face_m": depth_by_face,
             "volume_by_lifter_m3": per_lifter,
             "leading_face_triangles": int(lead.sum()),
-            "leading_profile": binned_depth(height[lead], c["area_m2"][lead], c["volume_m3"][lead], edges,
-                                            c["lifter"][lead])}
+            "leading_profile": binned_depth(cv[lead], c["area_m2"][lead], c["volume_m3"][lead],
+                                            height_edges, c["lifter"][lead], ser(lead)),
+            "section_profile": binned_depth(s_pos[side], c["area_m2"][side], c["volume_m3"][side],
+                                            section_edges, c["lifter"][side], ser(side))}
 
-    # Shell: worn depth over the angle in the mill frame, and folded over the lifter spacing.
+    # Shell: worn depth over the angle in the mill frame, and folded over the lifter spacing about
+    # the first bar's centre line (-sector/2 .. sector/2, positive ahead of the bar, on its
+    # leading side), the sectors between the bars as the groups of binned_depth.
     n_lifters = int(codes["liggghts"]["lifter"].max() + 1) if "liggghts" in codes else (
         int(ms["lifters"]["lifter"].max() + 1) if "lifters" in ms else 1)
     sector = 360.0 / max(n_lifters, 1)
-    res["shell"] = {"bin_deg": a.shell_bin_deg, "sector_deg": sector}
+    bar0 = geo["bar_centre_deg"][0] if geo else 0.0
+    res["shell"] = {"bin_deg": a.shell_bin_deg, "sector_deg": sector, "folded_about_deg": bar0}
+    if geo:
+        c0 = corners
+        res["shell"]["bar_foot_deg"] = [math.degrees(math.atan2(c0["trailing_base"][0], R)),
+                                        math.degrees(math.atan2(c0["leading_base"][0], R))]
     for code, c in (("liggghts", lig.get("shell")), ("millsim", ms.get("shell"))):
         if c is None:
             continue
         th = shell_angle_deg(c["centroid_m"])
-        bins = lambda span: np.arange(0.0, span + 1e-9, a.shell_bin_deg)
-        full = binned_depth(th, c["area_m2"], c["volume_m3"], bins(360.0))
-        fold = binned_depth(th % sector, c["area_m2"], c["volume_m3"], bins(sector))
+        rel = (th - bar0 + 0.5 * sector) % 360.0
+        sec = np.floor(rel / sector).astype(int) % max(n_lifters, 1)
+        folded = rel % sector - 0.5 * sector
+        full_edges = np.arange(0.0, 360.0 + 1e-9, a.shell_bin_deg)
+        half = 0.5 * sector
+        fold_edges = np.arange(-half, half + 1e-9, a.shell_bin_deg)
+        sr = tri_series.get("shell") if code == "liggghts" else None
+        full = binned_depth(th, c["area_m2"], c["volume_m3"], full_edges, series=sr)
+        fold = binned_depth(folded, c["area_m2"], c["volume_m3"], fold_edges, sec, sr)
         res["shell"][code] = {"by_angle": full, "folded": fold}
 
     print_report(res, info)
@@ -407,7 +573,7 @@ def main():
         with open(a.json, "w") as f:
             json.dump(res, f, indent=2)
     if a.plots:
-        plot(res, a.plots, h if codes else None)
+        plot(res, a.plots)
 
 
 def print_report(res, info):
@@ -447,67 +613,198 @@ def print_report(res, info):
         fr = ", ".join(f"{f} {100 * v:.1f} %" for f, v in L["fraction_by_face"].items() if v == v and v > 0)
         print(f"Lifters, {code}: by face {fr}; by lifter "
               + ", ".join(f"{v:.3e}" for v in L["volume_by_lifter_m3"].values()) + " m^3")
-        print(f"  leading face ({L['leading_face_triangles']} triangles), mean worn depth by height above the shell:")
+        print("  mean worn depth by face: " + ", ".join(f"{f} {v:.3e} m" for f, v in L["mean_depth_by_face_m"].items()))
+        print(f"  leading face ({L['leading_face_triangles']} triangles), mean worn depth by height above the shell"
+              " (+- standard error over the bars" + ("; +- from the series" if code == "liggghts" else "") + "):")
         for b in L["leading_profile"]:
-            print(f"    {1e3 * b['lo']:5.2f}-{1e3 * b['hi']:5.2f} mm (centroids at {1e3 * b['x_mean']:5.2f} mm, "
-                  f"{b['triangles']:2d} tri): {b['depth_m']:.4e} m (by lifter "
-                  + ", ".join(f"{v:.3e}" for v in b["depth_by_group_m"].values()) + ")")
+            err = f" +- {b['depth_sem_groups_m']:.2e}" if "depth_sem_groups_m" in b else ""
+            if "depth_sigma_series_m" in b:
+                err += f" (series +- {b['depth_sigma_series_m']:.2e})"
+            print(f"    {1e3 * b['lo']:5.2f}-{1e3 * b['hi']:5.2f} mm ({b['triangles']:3d} tri): {b['depth_m']:.4e}"
+                  f"{err} m; by lifter " + ", ".join(f"{v:.3e}" for v in b["depth_by_group_m"].values()))
+    if "lifter_geometry" in res and len(res["lifters"]) == 2:
+        lg, lm = (res["lifters"][c]["section_profile"] for c in ("liggghts", "millsim"))
+        L = res["lifter_geometry"]["face_lengths_m"]
+        print(f"Round the section (trailing face 0-{1e3 * L['trailing']:.1f} mm, top to "
+              f"{1e3 * (L['trailing'] + L['top']):.1f} mm, leading face to "
+              f"{1e3 * sum(L.values()):.1f} mm), mean depth (m) LIGGGHTS, millsim, ratio:")
+        for bg, bm in zip(lg, lm):
+            r = bm["depth_m"] / bg["depth_m"] if bg["depth_m"] > 0 else float("nan")
+            print(f"    {1e3 * bg['lo']:5.2f}-{1e3 * bg['hi']:5.2f} mm: {bg['depth_m']:.3e}, {bm['depth_m']:.3e}, {r:.3f}")
     for code in ("liggghts", "millsim"):
         if code in res["shell"]:
             fold = res["shell"][code]["folded"]
             deep = max(fold, key=lambda b: b["depth_m"])
             print(f"Shell, {code}: folded over {res['shell']['sector_deg']:.0f} deg, depth "
                   f"{min(b['depth_m'] for b in fold):.3e} .. {deep['depth_m']:.3e} m "
-                  f"(deepest at {deep['lo']:.0f}-{deep['hi']:.0f} deg after a lifter)")
+                  f"(deepest at {deep['lo']:.0f}-{deep['hi']:.0f} deg from a bar's centre line, + ahead)")
 
 
-def plot(res, prefix, h):
+def plot(res, prefix):
+    """PREFIX_lifter_profile.png (the leading faces' depth over the height above the shell),
+    PREFIX_lifter_section.png (round the bars' section), PREFIX_shell_angle.png (over the shell's
+    angle, and folded over the lifter spacing); each with the ratio millsim / LIGGGHTS under it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     style = {"liggghts": dict(color="tab:blue", marker="o", label="LIGGGHTS 3.8"),
              "millsim": dict(color="tab:red", marker="s", label="millsim")}
-    if res["lifters"]:
-        fig, ax = plt.subplots(figsize=(5.5, 4.5))
-        for code, L in res["lifters"].items():
-            p = L["leading_profile"]
-            ax.plot([1e9 * b["depth_m"] for b in p], [1e3 * b["x_mean"] for b in p], **style[code])
-        ax.set_xlim(left=0.0)
-        ax.set_xlabel("mean worn depth (nm)")
-        ax.set_ylabel("height above the shell of the triangle centroids (mm)")
-        ax.axhline(1e3 * h, color="grey", ls="--", lw=1, label="lifter top")
-        fig.text(0.01, 0.01, "Each point: the leading-face triangles whose centroid lies in a height bin; "
-                 "with 2 triangles\nper face, each spanning the whole height, there are two points.", fontsize=7)
-        ax.set_ylim(0.0, 1.1e3 * h)
-        ax.set_title(f"Lifter leading faces, {res['revolutions']:.3g} revolution(s)")
+    case = (f"{res.get('scenario') or 'the scenario'}"
+            + (f" ({', '.join(res['overrides'])})" if res.get("overrides") else "")
+            + (f", {res['balls']} balls" if res.get("balls") else "")
+            + (f", {res['speed_rpm']:.1f} rpm" if res.get("speed_rpm") else "")
+            + f"; both codes from the same exported state over {res['revolutions']:.3g} revolution(s)"
+            " with Finnie wear (LIGGGHTS 3.8's form, the same k).")
+
+    def bin_points(rows, x_scale=1e3):
+        x = np.array([0.5 * (b["lo"] + b["hi"]) for b in rows]) * x_scale
+        hw = np.array([0.5 * (b["hi"] - b["lo"]) for b in rows]) * x_scale
+        y = np.array([b["depth_m"] for b in rows])
+        e = np.array([b.get("depth_sem_groups_m", np.nan) for b in rows])
+        return x, hw, y, e
+
+    def ratio_panel(ax, prof, scale=1e3):
+        if len(prof) < 2:
+            ax.set_visible(False)
+            return
+        xl, _, yl, el = bin_points(prof["liggghts"], scale)
+        xm, _, ym, em = bin_points(prof["millsim"], scale)
+        common = [i for i, x in enumerate(xl) if np.any(np.isclose(xm, x))]
+        j = [int(np.argmin(np.abs(xm - xl[i]))) for i in common]
+        yl, el, xl = yl[common], el[common], xl[common]
+        ym, em = ym[j], em[j]
+        ok = yl > 0
+        r = np.where(ok, ym / np.where(ok, yl, 1.0), np.nan)
+        re = r * np.sqrt((em / np.where(ym > 0, ym, np.inf)) ** 2 + (el / np.where(ok, yl, np.inf)) ** 2)
+        ax.errorbar(xl, r, yerr=re, fmt="D", color="k", ms=4, capsize=2, lw=1)
+        ax.axhline(1.0, color="grey", lw=0.8)
+        ax.set_ylim(0.0, min(2.5, max(1.5, float(np.nanmax(r + re)) * 1.05)) if np.isfinite(r).any() else 2.0)
+        ax.set_ylabel("millsim / LIGGGHTS")
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right")
-        fig.tight_layout(rect=(0.0, 0.05, 1.0, 1.0))
+
+    def depth_panel(ax, prof, scale=1e3, offset=0.0):
+        ymax = 0.0
+        for k, (code, rows) in enumerate(prof.items()):
+            x, hw, y, e = bin_points(rows, scale)
+            dx = offset * (k - 0.5 * (len(prof) - 1))
+            ax.errorbar(x + dx, 1e9 * y, xerr=hw, yerr=1e9 * e, fmt=style[code]["marker"], ms=5,
+                        color=style[code]["color"], label=style[code]["label"], capsize=3,
+                        elinewidth=1, lw=0)
+            ymax = max(ymax, float(np.nanmax(1e9 * (y + np.nan_to_num(e)))))
+        ax.set_ylim(0.0, 1.22 * ymax if ymax > 0 else 1.0)  # room for the legend and labels
+        ax.set_ylabel("mean worn depth (nm)")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper left")
+
+    def caption(fig, text):
+        import textwrap
+        fig.text(0.01, 0.005, textwrap.fill(text, 118), fontsize=7, va="bottom", ha="left")
+
+    geo = res.get("lifter_geometry")
+    if res["lifters"] and geo:
+        n_bars = len(geo["bar_centre_deg"])
+        err_text = (f"Error bars: the standard error of the mean of the {n_bars} bars (their scatter "
+                    "/ sqrt(bars)); horizontal bars: the strip of the mesh each point averages.")
+        # The leading faces over the height.
+        prof = {c: L["leading_profile"] for c, L in res["lifters"].items()}
+        fig, (ax, axr) = plt.subplots(2, 1, figsize=(7.0, 6.4), sharex=True,
+                                      gridspec_kw=dict(height_ratios=(3, 1.2)))
+        depth_panel(ax, prof, offset=0.12)
+        h = geo["height_m"]
+        for a_ in (ax, axr):
+            a_.axvline(1e3 * h, color="grey", ls="--", lw=1)
+        ax.text(1e3 * h, ax.get_ylim()[1] * 0.97, "top edge ", ha="right", va="top", fontsize=8, color="grey")
+        low = geo.get("leading_lowest_contact_m")
+        if low:
+            for a_ in (ax, axr):
+                a_.axvspan(0.0, 1e3 * low, color="0.92", zorder=0)
+            ax.text(0.5e3 * low, ax.get_ylim()[1] * 0.55,
+                    f"below {1e3 * low:.1f} mm: out of reach of a\n{2e3 * geo['ball_radius_min_m']:.0f}-mm ball "
+                    "resting on the shell", ha="center", va="center", fontsize=8, color="0.3")
+        ratio_panel(axr, prof)
+        axr.set_xlabel("height above the shell (mm)")
+        axr.set_xlim(0.0, 1.04e3 * h)
+        ax.set_title("Wear of the lifter bars' leading faces over their height\n"
+                     f"mean of the {n_bars} bars over the mill length, one point per strip", fontsize=10)
+        caption(fig, f"{case} Depth: worn volume over area of the leading-face triangles in each strip. "
+                + err_text)
+        fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
         fig.savefig(prefix + "_lifter_profile.png", dpi=120)
         plt.close(fig)
+
+        # Round the section: trailing face up, top, leading face down.
+        prof = {c: L["section_profile"] for c, L in res["lifters"].items()}
+        L = geo["face_lengths_m"]
+        c1, c2, c3 = L["trailing"], L["trailing"] + L["top"], L["trailing"] + L["top"] + L["leading"]
+        fig, (ax, axr) = plt.subplots(2, 1, figsize=(8.0, 6.4), sharex=True,
+                                      gridspec_kw=dict(height_ratios=(3, 1.2)))
+        depth_panel(ax, prof, offset=0.12)
+        for a_ in (ax, axr):
+            for x in (c1, c2):
+                a_.axvline(1e3 * x, color="grey", ls="--", lw=1)
+        top = ax.get_ylim()[1]
+        for f in ("trailing", "leading"):
+            low = geo.get(f"{f}_lowest_contact_m")
+            if low:
+                span = (0.0, low) if f == "trailing" else (c3 - low, c3)
+                for a_ in (ax, axr):
+                    a_.axvspan(1e3 * span[0], 1e3 * span[1], color="0.92", zorder=0)
+                ax.text(0.5e3 * sum(span), top * 0.5, f"out of reach of a\nball on the shell\n"
+                        f"(below {1e3 * low:.1f} mm)", ha="center", va="center", fontsize=8, color="0.3")
+        for x0, x1, name in ((0.0, c1, "trailing face\n(foot to top)"), (c1, c2, "top"),
+                             (c2, c3, "leading face\n(top to foot)")):
+            ax.text(0.5e3 * (x0 + x1), top * 0.97, name, ha="center", va="top", fontsize=8, color="0.3")
+        ax.legend(loc="center")
+        ratio_panel(axr, prof)
+        axr.set_xlabel("position round the bar's section from the foot of the trailing face (mm)")
+        axr.set_xlim(0.0, 1e3 * c3)
+        ax.set_title("Wear round the lifter bars' section\n"
+                     f"mean of the {n_bars} bars over the mill length, one point per strip", fontsize=10)
+        caption(fig, f"{case} The mill turns towards the leading face. " + err_text)
+        fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
+        fig.savefig(prefix + "_lifter_section.png", dpi=120)
+        plt.close(fig)
+
     codes = [c for c in ("liggghts", "millsim") if c in res["shell"]]
     if codes:
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7))
+        sh = res["shell"]
+        fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8.0, 8.6),
+                                         gridspec_kw=dict(height_ratios=(2.2, 2.2, 1.1)))
         for code in codes:
-            st = dict(style[code], marker=None)
-            for ax, key in ((a1, "by_angle"), (a2, "folded")):
-                b = res["shell"][code][key]
-                depth_nm = [1e9 * x["depth_m"] for x in b]
-                ax.step([x["lo"] for x in b] + [b[-1]["hi"]], depth_nm + depth_nm[-1:], where="post", **st)
-        for code, L in res["lifters"].items():
-            for ang in L["angle_deg"]:
-                a1.axvline(ang, color="grey", ls=":", lw=1)
-            break
-        a1.set_xlabel("shell angle in the mill frame (deg; dotted: lifters)")
+            b = sh[code]["by_angle"]
+            d = [1e9 * x["depth_m"] for x in b]
+            a1.step([x["lo"] for x in b] + [b[-1]["hi"]], d + d[-1:], where="post",
+                    color=style[code]["color"], label=style[code]["label"], lw=1.2)
+        for ang in (geo["bar_centre_deg"] if geo else []):
+            a1.axvline(ang % 360.0, color="grey", ls=":", lw=1)
         a1.set_xlim(0.0, 360.0)
-        a2.set_xlim(0.0, res["shell"]["sector_deg"])
-        a2.set_xlabel(f"shell angle modulo the lifter spacing ({res['shell']['sector_deg']:.0f} deg)")
-        for ax in (a1, a2):
-            ax.set_ylabel("worn depth (nm)")
-            ax.grid(alpha=0.3)
-            ax.legend()
-        a1.set_title(f"Shell, {res['revolutions']:.3g} revolution(s), {res['shell']['bin_deg']:g} deg bins")
-        fig.tight_layout()
+        a1.set_xticks(np.arange(0, 361, 45))
+        a1.set_xlabel("angle round the shell in the mill's frame (deg, counter-clockwise from +x; "
+                      "dotted: lifter bars)")
+        prof = {c: sh[c]["folded"] for c in codes}
+        depth_panel(a2, prof, scale=1.0, offset=0.25)
+        if "bar_foot_deg" in sh:
+            for a_ in (a2, a3):
+                a_.axvspan(*sh["bar_foot_deg"], color="0.85", zorder=0)
+            a2.text(0.0, a2.get_ylim()[1] * 0.97, "bar", ha="center", va="top", fontsize=8, color="0.3")
+        half = 0.5 * sh["sector_deg"]
+        a2.text(0.99, 0.97, "leading side (ahead of the bar) →", transform=a2.transAxes, ha="right",
+                va="top", fontsize=8, color="0.3")
+        a2.legend(loc="upper left")
+        ratio_panel(a3, prof, scale=1.0)
+        for a_ in (a2, a3):
+            a_.set_xlim(-half, half)
+        a3.set_xlabel(f"angle from the nearest bar's centre line (deg, the {len(geo['bar_centre_deg']) if geo else 1}"
+                      " sectors between bars folded onto one)")
+        a1.set_ylabel("worn depth (nm)")
+        a1.grid(alpha=0.3)
+        a1.legend(loc="upper right")
+        a1.set_title(f"Wear of the shell over its angle, {sh['bin_deg']:g}-degree bins\n"
+                     "top: the whole shell; middle: folded over the lifter spacing", fontsize=10)
+        caption(fig, f"{case} Depth: worn volume over area of the shell triangles in each bin, over the "
+                "mill length. Folded: error bars are the standard error of the mean of the sectors "
+                "between the bars; the grey band is the bar's foot.")
+        fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
         fig.savefig(prefix + "_shell_angle.png", dpi=120)
         plt.close(fig)
 

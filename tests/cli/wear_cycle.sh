@@ -52,4 +52,14 @@ refused --acceleration "as the cycles already in" wear-cycle "$case_file" --cycl
   --acceleration 2e8 --out "$out" --no-plots "${short[@]}"
 refused --acceleration "wear.max_lifter_fraction_per_cycle" wear-cycle "$case_file" --cycles 1 \
   --acceleration 1e13 --out "$tmp/fast" --quiet --no-plots "${short[@]}"
+# The FE lining wears on its contact faces, its lifter bars apart, and the frames show it.
+fe="$tmp/fe"
+timeout 300 "$bin" run "$src/cases/sala/dry-elastic.toml" --quiet --out "$fe" --end-time 0.05 \
+  --set drive.start_time_s=0.01 --set drive.ramp_time_s=0.01 --set analysis.settling_time_s=0.02 \
+  --set output.vtk_interval_s=0.05 --set 'wear.model="archard"' >"$tmp/out" 2>"$tmp/err" ||
+  fail "FE lining run: $(cat "$tmp/err")"
+awk -F, '$1 == "fe_lining" && $2 == -1 && $5 > 0 { found = 1 } END { exit !found }' \
+  "$fe/wear.csv" || fail "no wear on the FE lining: $(cat "$fe/wear.csv")"
+grep -q '^fe_lining,3,' "$fe/wear.csv" || fail "FE lining bars: $(cat "$fe/wear.csv")"
+[[ -s "$fe/vtk/wear_000001.vtp" ]] || fail "no wear frame of the FE lining"
 echo "wear_cycle: ok"

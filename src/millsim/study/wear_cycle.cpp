@@ -141,6 +141,14 @@ WornLiner wear_liner(const geometry::TriangleMesh& liner, std::span<const double
                       1e3 * deepest, 1e3 * height, step.max_lifter_fraction));
     const geometry::WornSurface worn = geometry::recede(bar, depth, bar_options);
     out.max_depth_m = std::max(out.max_depth_m, worn.max_node_move_m);
+    // A bar that still stands after the step but turns a triangle over has not worn through: the
+    // step is too large for its triangles.
+    const double standing_m = geometry::lifter_shape(bar, step.shell_radius_m).height_m - deepest;
+    if (!worn.removed.empty() && standing_m > step.min_lifter_height_m)
+      throw InputError("--acceleration", fmt::format("{}", step.acceleration),
+                       fmt::format("a smaller one: lifter {} would keep {:.1f} mm of height but {} "
+                                   "(the step is too large for its triangles)",
+                                   k, 1e3 * standing_m, worn.removed.front().reason));
     if (!worn.removed.empty()) {
       out.removed.push_back(
           fmt::format("lifter {} is worn through and removed: {}", k, worn.removed.front().reason));

@@ -28,7 +28,8 @@ std::vector<geometry::TriangleMesh> wear_meshes(const RunParts& p) {
 
 WearRecord::WearRecord(const RunParts& parts)
     : p_(parts),
-      wear_(wear_meshes(parts), {"liner"}, parts.scenario.liner_material.density_kg_m3),
+      wear_(wear_meshes(parts), {"liner", "fe_lining"},
+            parts.scenario.liner_material.density_kg_m3),
       rigid_surfaces_(parts.balls->dem().walls_body_frame().size()) {}
 
 void WearRecord::observe(double t_s, double /*angle_rad*/, bool /*outer_stepped*/) {
