@@ -42,26 +42,45 @@ Index root(std::vector<Index>& parent, Index i) {
 std::vector<int> lifter_of_triangles(const geometry::TriangleMesh& mesh,
                                      bool whole_mesh_is_lifters) {
   const std::size_t nt = mesh.triangles.size();
-  // Shell facets face the axis (normal within 5° of −r̂) and lie at the shell's radius, within 1 %
-  // of the outermost such facet; every other triangle belongs to a lifter bar.
-  const auto facing_axis = [&](std::size_t t, double& radius) {
-    const Vec3 c = centroid(mesh, mesh.triangles[t]);
-    const auto& tri = mesh.triangles[t];
-    const Vec3 n = (mesh.nodes_m[tri[1]] - mesh.nodes_m[tri[0]])
-                       .cross(mesh.nodes_m[tri[2]] - mesh.nodes_m[tri[0]])
-                       .normalized();
-    radius = std::hypot(c.x(), c.y());
-    return radius > 0.0 && -(n.x() * c.x() + n.y() * c.y()) / radius > std::cos(5.0 * kPi / 180.0);
-  };
-  double r_shell = 0.0, radius = 0.0;
-  for (std::size_t t = 0; t < nt; ++t)
-    if (facing_axis(t, radius)) r_shell = std::max(r_shell, radius);
+  std::vector<Index> parent(mesh.nodes_m.size());
+  std::iota(parent.begin(), parent.end(), Index{0});
+  for (const auto& tri : mesh.triangles)
+    for (int k = 1; k < 3; ++k) parent[root(parent, tri[0])] = root(parent, tri[k]);
+  // A liner of separate parts (the parametric shell and bars, and what wear-cycle writes): the
+  // part of the largest area is the shell, every other a bar. Worn shell facets tilt, so the
+  // parts, not the facets' directions, tell shell from bar.
+  std::vector<double> part_area(mesh.nodes_m.size(), 0.0);
+  for (const auto& tri : mesh.triangles)
+    part_area[root(parent, tri[0])] += triangle_area(mesh, tri);
+  const auto shell_root =
+      static_cast<Index>(std::max_element(part_area.begin(), part_area.end()) - part_area.begin());
+  std::size_t parts = 0;
+  for (std::size_t n = 0; n < part_area.size(); ++n)
+    if (part_area[n] > 0.0) ++parts;
   std::vector<bool> lifter(nt, true);
-  if (!whole_mesh_is_lifters)
+  if (!whole_mesh_is_lifters && parts > 1) {
+    for (std::size_t t = 0; t < nt; ++t)
+      lifter[t] = root(parent, mesh.triangles[t][0]) != shell_root;
+  } else if (!whole_mesh_is_lifters) {
+    // One welded liner (a CAD file): shell facets face the axis (normal within 5° of −r̂) at the
+    // shell's radius, within 1 % of the outermost such facet.
+    const auto facing_axis = [&](std::size_t t, double& radius) {
+      const Vec3 c = centroid(mesh, mesh.triangles[t]);
+      const auto& tri = mesh.triangles[t];
+      const Vec3 n = (mesh.nodes_m[tri[1]] - mesh.nodes_m[tri[0]])
+                         .cross(mesh.nodes_m[tri[2]] - mesh.nodes_m[tri[0]])
+                         .normalized();
+      radius = std::hypot(c.x(), c.y());
+      return radius > 0.0 &&
+             -(n.x() * c.x() + n.y() * c.y()) / radius > std::cos(5.0 * kPi / 180.0);
+    };
+    double r_shell = 0.0, radius = 0.0;
+    for (std::size_t t = 0; t < nt; ++t)
+      if (facing_axis(t, radius)) r_shell = std::max(r_shell, radius);
     for (std::size_t t = 0; t < nt; ++t)
       lifter[t] = !(facing_axis(t, radius) && radius > (1.0 - kShellBand) * r_shell);
+  }
   // Connected parts: lifter triangles that share a node are one bar.
-  std::vector<Index> parent(mesh.nodes_m.size());
   std::iota(parent.begin(), parent.end(), Index{0});
   for (std::size_t t = 0; t < nt; ++t)
     if (lifter[t])

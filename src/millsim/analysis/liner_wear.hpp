@@ -76,10 +76,11 @@ class LinerWear {
   double window_s_ = 0.0;
 };
 
-// Lifter bar of each triangle of a liner mesh: the connected parts (triangles sharing nodes) of
-// the triangles that are not shell facets (facing the axis within 5°, at the shell's radius
-// within 1 %), numbered by the angle of their centre from +x about +z; -1 on the shell. With
-// whole_mesh_is_lifters every triangle is a bar's.
+// Lifter bar of each triangle of a liner mesh, -1 on the shell, the bars numbered by the angle
+// of their centre from +x about +z. A liner of separate parts (triangles sharing nodes): the part
+// of the largest area is the shell, the others are bars. One welded part: the shell is the
+// triangles facing the axis within 5° at the shell's radius within 1 %, the bars the connected
+// parts of the rest. With whole_mesh_is_lifters every part is a bar.
 std::vector<int> lifter_of_triangles(const geometry::TriangleMesh& mesh,
                                      bool whole_mesh_is_lifters);
 

@@ -3,6 +3,7 @@
 // lifter bar, depths per triangle and node, rates, and the checkpoint state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "millsim/analysis/liner_wear.hpp"
@@ -90,6 +91,20 @@ TEST(LinerWear, LiftersOfAnStlLinerAreItsPartsOffTheShell) {
   const std::vector<int> bars = lifter_of_triangles(m.lifters, true);
   for (std::size_t t = 0; t < m.lifters.triangles.size(); ++t)
     EXPECT_EQ(part[m.shell.triangles.size() + t], bars[t]) << t;
+}
+
+TEST(LinerWear, WornShellFacetsStayShell) {
+  const geometry::MillMeshes m = sala();
+  geometry::TriangleMesh liner{"liner", m.shell.nodes_m, m.shell.triangles};
+  const Index base = static_cast<Index>(liner.nodes_m.size());
+  liner.nodes_m.insert(liner.nodes_m.end(), m.lifters.nodes_m.begin(), m.lifters.nodes_m.end());
+  for (const auto& t : m.lifters.triangles)
+    liner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  // One shell node worn 1 mm outwards tilts its facets by some 20°: they are still shell.
+  liner.nodes_m[5] *= 1.0 + 1e-3 / 0.15;
+  const std::vector<int> part = lifter_of_triangles(liner, false);
+  for (std::size_t t = 0; t < m.shell.triangles.size(); ++t) EXPECT_EQ(part[t], -1) << t;
+  EXPECT_EQ(*std::max_element(part.begin(), part.end()), 3);
 }
 
 TEST(LinerWear, RestoreRefusesAStateOfAnotherMill) {
