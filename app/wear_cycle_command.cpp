@@ -79,8 +79,9 @@ bool run_cycle(const WearCycleArgs& args, const fs::path& dir, int k) {
   return simulation.run(options).value("completed", false);
 }
 
-// cycles.csv, lifter_profiles.csv and the liner's VTK series over the cycles done.
-void write_tables(const fs::path& out, int done, double acceleration, double shell_radius_m) {
+// cycles.csv (every cycle run to its end), lifter_profiles.csv and the liner's VTK series (every
+// liner written), in cycle order.
+void write_tables(const fs::path& out, double acceleration, double shell_radius_m) {
   std::string cycles =
       "cycle,life_h,torque_mean_Nm,torque_std_Nm,power_net_W,wear_volume_m3,"
       "lifter_wear_rate_max_mm_per_1000h,lifters\n";
@@ -89,8 +90,8 @@ void write_tables(const fs::path& out, int done, double acceleration, double she
       "trailing_face_angle_deg,top_width_m\n";
   std::vector<io::PvdEntry> frames;
   // A bar keeps the number of the unworn bar nearest its centre (wear may remove some).
-  const auto unworn = study::liner_lifters(geometry::read_stl(cycle_dir(out, 0) / "liner.stl"),
-                                           shell_radius_m);
+  const auto unworn =
+      study::liner_lifters(geometry::read_stl(cycle_dir(out, 0) / "liner.stl"), shell_radius_m);
   const auto bar_number = [&](double centre_deg) {
     std::size_t best = 0;
     double best_gap = 360.0;
@@ -104,17 +105,17 @@ void write_tables(const fs::path& out, int done, double acceleration, double she
     return best;
   };
   double life_h = 0.0;
-  for (int k = 0; k <= done; ++k) {
+  for (int k = 0; fs::exists(cycle_dir(out, k) / "liner.stl"); ++k) {
     const fs::path dir = cycle_dir(out, k);
     const geometry::TriangleMesh liner = geometry::read_stl(dir / "liner.stl");
     const auto lifters = study::liner_lifters(liner, shell_radius_m);
     for (const geometry::LifterShape& l : lifters)
       profiles += fmt::format("{},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", k, life_h,
-                              bar_number(l.centre_angle_deg), l.centre_angle_deg, l.height_m, l.leading_face_angle_deg,
-                              l.trailing_face_angle_deg, l.top_width_m);
+                              bar_number(l.centre_angle_deg), l.centre_angle_deg, l.height_m,
+                              l.leading_face_angle_deg, l.trailing_face_angle_deg, l.top_width_m);
     std::vector<double> depth(liner.triangles.size(), 0.0);
     double window_s = 0.0;
-    if (k < done) {
+    if (completed(dir)) {
       const nlohmann::json s = io::read_json(dir / "summary.json");
       window_s = s.value("wear_window_s", 0.0);
       cycles += fmt::format("{},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", k, life_h,
@@ -206,20 +207,26 @@ int run_wear_cycle(WearCycleArgs args) try {
       continue;
     }
     if (!completed(dir) && !run_cycle(args, dir, k)) {
-      write_tables(out, done, args.acceleration, R);
+      write_tables(out, args.acceleration, R);
       std::cerr << "millsim: interrupted in cycle " << k << "; run the same command to continue\n";
       return kExitInterrupted;
     }
     const geometry::TriangleMesh liner = geometry::read_stl(dir / "liner.stl");
-    const study::WornLiner worn =
-        study::wear_liner(liner, study::liner_depths((dir / "wear_map.csv").string(), liner), step);
+    study::WornLiner worn;
+    try {
+      worn = study::wear_liner(liner, study::liner_depths((dir / "wear_map.csv").string(), liner),
+                               step);
+    } catch (const InputError&) {
+      write_tables(out, args.acceleration, R);  // the cycles run so far stay readable
+      throw;
+    }
     for (const std::string& m : worn.removed) fmt::print(stderr, "cycle {}: {}\n", k, m);
     fs::create_directories(next);
     geometry::write_stl_ascii(worn.liner, next / "liner.stl");
     if (!args.quiet)
       fmt::print(stderr, "cycle {}: liner receded by up to {:.3f} mm\n", k, 1e3 * worn.max_depth_m);
   }
-  write_tables(out, done, args.acceleration, R);
+  write_tables(out, args.acceleration, R);
   fmt::print("{} cycles in {} (cycles.csv, lifter_profiles.csv, liner_life.pvd)\n", done,
              out.string());
   if (!args.no_plots) plot(out);
