@@ -10,7 +10,7 @@ import shutil
 import plot_wear
 
 WEAR_DIR = "validation/wear"
-# The side-by-side gate of the wear totals (the issue's acceptance: within 10 %).
+# The gate of the side-by-side wear totals: within 10 % on the shell and on the lifters.
 LIGGGHTS_GATE = 0.10
 
 
@@ -22,11 +22,16 @@ def read_rows(path):
 def batch_power(torque_csv, window_start_s, passage_s, omega_rad_s):
     """Mean net power and its standard error from batch means over lifter passages."""
     rows = [r for r in read_rows(torque_csv) if float(r["time_s"]) > window_start_s]
+    if not rows:
+        return None, None
+    # Whole passages only: a part of one would weigh its angles unevenly.
+    whole = int((float(rows[-1]["time_s"]) - window_start_s) / passage_s + 1e-6)
     batches = {}
     for r in rows:
-        k = int((float(r["time_s"]) - window_start_s) / passage_s)
-        batches.setdefault(k, []).append(float(r["torque_Nm"]))
-    means = [sum(v) / len(v) for k, v in sorted(batches.items()) if len(v) > 5]
+        k = int((float(r["time_s"]) - window_start_s) / passage_s - 1e-9)
+        if k < whole:
+            batches.setdefault(k, []).append(float(r["torque_Nm"]))
+    means = [sum(v) / len(v) for k, v in sorted(batches.items())]
     if len(means) < 2:
         return None, None
     m = sum(means) / len(means)
@@ -68,9 +73,10 @@ def liggghts_part(page, folder, outcomes):
     page.add("")
     for name in sorted(os.listdir(folder)):
         if name.endswith(".png"):
-            shutil.copy(os.path.join(folder, name), os.path.join(page.figdir, "wear_" + name))
-            page.figure("wear_" + name, "LIGGGHTS 3.8 and millsim, "
-                        + name[:-4].replace("wear_", "").replace("_", " "))
+            copy = "wear_liggghts_" + name.removeprefix("wear_")
+            shutil.copy(os.path.join(folder, name), os.path.join(page.figdir, copy))
+            page.figure(copy, "LIGGGHTS 3.8 and millsim, "
+                        + name[:-4].removeprefix("wear_").replace("_", " "))
     outcomes.append(("wear vs LIGGGHTS", "within the gate" if not failed else
                      "outside the gate on " + ", ".join(failed),
                      "shell and lifter wear over one revolution within 10 %"))
@@ -108,7 +114,8 @@ def cycles_part(page, folder, outcomes):
             change = f"{d:+.2f} W ({d / sd:+.1f} σ)"
         page.add(f"| {k} | {float(r['life_h']):.0f} | "
                  + (f"{p:.2f} ± {se:.2f}" if p is not None else r["power_net_W"])
-                 + f" | {change} | {float(r['wear_volume_m3']):.3g} | {1e3 * h:.2f} | {a:.2f} |")
+                 + f" | {change} | {float(r['wear_volume_m3']):.3g} | {1e3 * h:.2f} | "
+                 f"{a + 0.0 if abs(a) > 5e-3 else 0.0:.2f} |")
     page.add("")
     last = [b for b in profiles if int(b["cycle"]) == max(int(x["cycle"]) for x in profiles)]
     page.add(f"After the last cycle ({last[0]['life_h'] if last else '?'} h) the bars stand "
