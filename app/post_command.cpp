@@ -28,6 +28,9 @@ CLI::App* add_post(CLI::App& app, PostArgs& args) {
 
 int run_post(const PostArgs& args) {
   const auto summary = sim::postprocess_run(args.run_dir, args.sets);
+  const std::string source = summary["postprocessed"].value("source", "");
+  if (source != "torque_full.csv")
+    fmt::print("from {}: the run wrote no torque_full.csv, so its samples are replayed\n", source);
   fmt::print("torque_mean_Nm = {}\npower_net_W = {}\nrevolutions_averaged = {}\n",
              summary.value("torque_mean_Nm", 0.0), summary.value("power_net_W", 0.0),
              summary.value("revolutions_averaged", 0));

@@ -55,4 +55,23 @@ for f in torque_time.png torque_angle.png energy.png; do [[ -s "$tmp/run/$f" ]] 
 "$bin" post "$tmp/run" --no-plots --set analysis.settling_time_s=0.35 > /dev/null 2> "$tmp/post_err"
 [[ $? -eq 2 ]] && grep -q "analysis.settling_time_s = 0.35: expected less than run.end_time_s" "$tmp/post_err" \
   || fail "post accepted a settling time at the end of the run: $(cat "$tmp/post_err")"
+# A run without torque_full.csv (output.torque_full_rate = false): post replays torque.csv, says
+# so, gives the same mean torque, keeps torque.csv, and refuses a finer rate than the file's.
+"$bin" post "$tmp/run" --no-plots > /dev/null || fail "post back to the run's settings"
+cp -r "$tmp/run" "$tmp/sampled"
+rm "$tmp/sampled/torque_full.csv"
+cp "$tmp/sampled/torque.csv" "$tmp/torque_before.csv"
+"$bin" post "$tmp/sampled" --no-plots > "$tmp/post" 2>&1 || fail "post from torque.csv: $(cat "$tmp/post")"
+grep -q "from torque.csv" "$tmp/post" || fail "post did not say it used torque.csv: $(cat "$tmp/post")"
+cmp -s "$tmp/sampled/torque.csv" "$tmp/torque_before.csv" || fail "post rewrote torque.csv"
+/usr/bin/python3 - "$tmp/sampled" "$before" <<'PY' || fail "post from torque.csv changed the result"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+before = float(sys.argv[2])
+assert s["postprocessed"]["source"] == "torque.csv", s["postprocessed"]
+assert abs(s["torque_mean_Nm"] - before) <= 1e-9 * abs(before), (s["torque_mean_Nm"], before)
+PY
+"$bin" post "$tmp/sampled" --no-plots --set analysis.sample_rate_hz=200 > /dev/null 2> "$tmp/post_err"
+[[ $? -eq 2 ]] && grep -q "analysis.sample_rate_hz" "$tmp/post_err" \
+  || fail "post from torque.csv accepted a finer rate: $(cat "$tmp/post_err")"
 echo "short run: all outputs present and well formed; post reproduces the analysis"

@@ -1,5 +1,7 @@
 #include "millsim/sim/postprocess.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "millsim/analysis/torque_meter.hpp"
@@ -25,9 +27,12 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   if (!fs::exists(scenario))
     throw InputError("run folder", run_dir.string(),
                      "a millsim run folder (scenario.toml missing)");
-  if (!fs::exists(full))
+  // The full-rate series where the run wrote it, otherwise its sampled torque.csv.
+  const bool full_rate = fs::exists(full);
+  const fs::path source = full_rate ? full : run_dir / "torque.csv";
+  if (!fs::exists(source))
     throw InputError("run folder", run_dir.string(),
-                     "a run with torque_full.csv (run it with output.torque_full_rate = true)");
+                     "a run with torque_full.csv or torque.csv (neither is there)");
   const config::Config cfg = config::load_config(scenario, overrides);
 
   // The run's checks of the analysis keys hold for the new ones too (the settling time between
@@ -35,9 +40,20 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   const AnalysisSettings keys = analysis_settings(cfg);
   const analysis::TorqueMeterSettings& settings = keys.torque;
 
-  // Replay the full-rate torque; the wrapped angle is unwrapped step by step (a step turns the
-  // mill by far less than half a turn).
-  const io::CsvTable table = io::read_csv(full);
+  // Replay the torque, each row a step ending at its time; the wrapped angle is unwrapped step by
+  // step (a step turns the mill by far less than half a turn). A row of torque.csv is the mean
+  // over its sampling interval: resampled at its own rate or a divisor of it, the means and bins
+  // are those of the run; a finer rate than the file's cannot be had from it.
+  const io::CsvTable table = io::read_csv(source);
+  if (!full_rate && table.rows.size() >= 2) {
+    const std::size_t c_time = table.column("time_s");
+    const double file_rate_hz = 1.0 / (table.rows[1][c_time] - table.rows[0][c_time]);
+    if (settings.sample_rate_hz > file_rate_hz * (1.0 + 1e-6))
+      throw InputError("analysis.sample_rate_hz", fmt::format("{}", settings.sample_rate_hz),
+                       fmt::format("at most the {:.6g} Hz of torque.csv: the run wrote no "
+                                   "torque_full.csv (output.torque_full_rate = false)",
+                                   file_rate_hz));
+  }
   const std::size_t ct = table.column("time_s"), ca = table.column("angle_deg"),
                     cq = table.column("torque_Nm");
   analysis::TorqueMeter meter(settings);
@@ -52,7 +68,7 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
     t_prev = row[ct];
   }
   const analysis::TorqueResult r = meter.result();
-  io::write_torque_samples(run_dir / "torque.csv", meter.samples());
+  if (full_rate) io::write_torque_samples(run_dir / "torque.csv", meter.samples());
   io::write_torque_by_angle(run_dir / "torque_by_angle.csv", r);
 
   nlohmann::json summary = fs::exists(run_dir / "summary.json")
@@ -62,7 +78,8 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   summary["postprocessed"] = {{"sample_rate_hz", settings.sample_rate_hz},
                               {"angle_bins", settings.angle_bins},
                               {"settling_time_s", settings.settling_time_s},
-                              {"sampling", keys.sampling}};
+                              {"sampling", keys.sampling},
+                              {"source", source.filename().string()}};
   io::write_json_atomic(run_dir / "summary.json", summary);
   return summary;
 }
