@@ -1,6 +1,8 @@
 // TorqueMeter: sampling of the full-rate drive torque and its time and angle averages.
 #include "millsim/analysis/torque_meter.hpp"
 
+#include "millsim/analysis/steady_state.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -195,6 +197,26 @@ TorqueResult TorqueMeter::result() const {
     sum_square += d * d;
   }
   r.torque_std_Nm = std::sqrt(sum_square / n);
+
+  // The mean's standard error: batches of a lifter passage (or a revolution) of samples.
+  std::vector<double> window;
+  for (std::size_t i = begin; i < end; ++i) window.push_back(samples[i].torque_Nm);
+  const double batch_angle =
+      settings_.batch_angle_rad > 0.0 ? settings_.batch_angle_rad : kRadPerTurn;
+  if (r.mean_omega_rad_s > 0.0) {
+    const auto per_batch = static_cast<std::size_t>(
+        std::lround(batch_angle / r.mean_omega_rad_s * settings_.sample_rate_hz));
+    r.mean_torque_se_Nm = batch_means_standard_error(window, std::max<std::size_t>(per_batch, 1));
+  }
+  // The end of the transient, from full speed on.
+  std::vector<double> series;
+  std::size_t j0 = samples.size();
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].time_s >= settings_.transient_search_from_s - same_instant_s) {
+      if (j0 == samples.size()) j0 = i;
+      series.push_back(samples[i].torque_Nm);
+    }
+  if (!series.empty()) r.steady_state_from_s = samples[j0 + mser5_truncation(series)].time_s;
 
   for (std::size_t b = 0; b < bins_.count(); ++b) {
     if (r.bin_samples[b] > 0)

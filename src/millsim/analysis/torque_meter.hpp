@@ -29,6 +29,11 @@ struct TorqueMeterSettings {
   int angle_bins = 180;           // 2° bins over one turn
   double settling_time_s = 0.0;   // samples before this time are not averaged
   SamplingMode mode = SamplingMode::interval_mean;
+  // The batches of the mean's standard error: this much mill rotation each (a lifter passage);
+  // 0: one revolution.
+  double batch_angle_rad = 0.0;
+  // The search for the end of the transient (MSER-5) starts here: the mill at full speed.
+  double transient_search_from_s = 0.0;
 };
 
 struct TorqueSample {
@@ -54,6 +59,11 @@ struct TorqueResult {
   double mean_omega_rad_s = kNaN;
   double power_W = kNaN;       // P = mean(τ)·mean(ω): the laboratory's net power
   double mean_power_W = kNaN;  // mean of the samples' power: the drive work rate
+  // Standard error of mean_torque_Nm by batch means over batch_angle_rad of rotation (NaN with
+  // fewer than two whole batches in the window).
+  double mean_torque_se_Nm = kNaN;
+  // Where the sampled torque becomes stationary (MSER-5 from transient_search_from_s).
+  double steady_state_from_s = kNaN;
   double bin_width_deg = kNaN;
   std::vector<double> bin_torque_Nm;     // mean torque per angle bin, NaN where no sample fell
   std::vector<std::size_t> bin_samples;  // samples per angle bin

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 
 namespace millsim::sim {
@@ -25,6 +26,10 @@ AnalysisSettings analysis_settings(const config::Config& c) {
   a.charge_shape_interval_s = c.real("analysis.charge_shape_interval_s");
 
   const double drive_full = c.real("drive.start_time_s") + c.real("drive.ramp_time_s");
+  a.torque.transient_search_from_s = drive_full;
+  // Batches of one lifter passage, the torque's dominant period (one revolution without lifters).
+  const long long lifters = c.integer("mill.lifters.count");
+  a.torque.batch_angle_rad = lifters > 0 ? 2.0 * kPi / static_cast<double>(lifters) : 0.0;
   const double end_time_s = c.real("run.end_time_s");
   // Far below any time step: the sum's round-off (0.4 + 0.2 > 0.6) is not a shortfall.
   constexpr double kTimeTolerance_s = 1e-9;
