@@ -23,6 +23,16 @@ geometry::MillMeshes sala() {
   return geometry::build_drum(spec);
 }
 
+// One liner mesh of the shell and the lifter bars, as an STL holds it.
+geometry::TriangleMesh one_liner(const geometry::MillMeshes& m) {
+  geometry::TriangleMesh liner{"liner", m.shell.nodes_m, m.shell.triangles};
+  const Index base = static_cast<Index>(liner.nodes_m.size());
+  liner.nodes_m.insert(liner.nodes_m.end(), m.lifters.nodes_m.begin(), m.lifters.nodes_m.end());
+  for (const auto& t : m.lifters.triangles)
+    liner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return liner;
+}
+
 LinerWear sala_wear() {
   const geometry::MillMeshes m = sala();
   return LinerWear({m.shell, m.lifters, m.end_walls}, {}, 7800.0);
@@ -80,12 +90,7 @@ TEST(LinerWear, RegionsSumPerSurfaceAndLifterWithRates) {
 
 TEST(LinerWear, LiftersOfAnStlLinerAreItsPartsOffTheShell) {
   const geometry::MillMeshes m = sala();
-  // One liner mesh of shell and lifters, as an STL holds it.
-  geometry::TriangleMesh liner{"liner", m.shell.nodes_m, m.shell.triangles};
-  const Index base = static_cast<Index>(liner.nodes_m.size());
-  liner.nodes_m.insert(liner.nodes_m.end(), m.lifters.nodes_m.begin(), m.lifters.nodes_m.end());
-  for (const auto& t : m.lifters.triangles)
-    liner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  const geometry::TriangleMesh liner = one_liner(m);
   const std::vector<int> part = lifter_of_triangles(liner, false);
   for (std::size_t t = 0; t < m.shell.triangles.size(); ++t) EXPECT_EQ(part[t], -1) << t;
   const std::vector<int> bars = lifter_of_triangles(m.lifters, true);
@@ -95,11 +100,7 @@ TEST(LinerWear, LiftersOfAnStlLinerAreItsPartsOffTheShell) {
 
 TEST(LinerWear, WornShellFacetsStayShell) {
   const geometry::MillMeshes m = sala();
-  geometry::TriangleMesh liner{"liner", m.shell.nodes_m, m.shell.triangles};
-  const Index base = static_cast<Index>(liner.nodes_m.size());
-  liner.nodes_m.insert(liner.nodes_m.end(), m.lifters.nodes_m.begin(), m.lifters.nodes_m.end());
-  for (const auto& t : m.lifters.triangles)
-    liner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  geometry::TriangleMesh liner = one_liner(m);
   // One shell node worn 1 mm outwards tilts its facets by some 20°: they are still shell.
   liner.nodes_m[5] *= 1.0 + 1e-3 / 0.15;
   const std::vector<int> part = lifter_of_triangles(liner, false);

@@ -40,13 +40,16 @@ void FrameRecord::write_frame(double t_s) {
     series_->add(t_s, pulp_name, "pulp");
     series_->add(t_s, mill_name, "mill");
   }
+  // The wear over every rank, once per frame (collective).
+  const std::optional<analysis::LinerWear> wear =
+      p_.wear ? std::optional<analysis::LinerWear>(p_.wear->summed()) : std::nullopt;
   if (p_.balls) {
     series_->add(t_s, write_balls(), "balls");
-    if (!p_.pulp) series_->add(t_s, write_rigid_mill(), "mill");
+    if (!p_.pulp) series_->add(t_s, write_rigid_mill(wear ? &*wear : nullptr), "mill");
   }
   // Worn surfaces the mill part does not show: the FE lining, and with the pulp all of them.
-  if (p_.wear && (p_.pulp || p_.wear->rigid_surfaces() < p_.wear->summed().meshes().size()))
-    series_->add(t_s, write_wear(p_.drive.angle_at(t_s)), "wear");
+  if (wear && (p_.pulp || p_.wear->rigid_surfaces() < wear->meshes().size()))
+    series_->add(t_s, write_wear(p_.drive.angle_at(t_s), *wear), "wear");
   ++frame_;
 }
 
@@ -101,23 +104,20 @@ struct SurfaceFrame {
 }  // namespace
 
 // The mill surfaces, turned to the current angle, as one polydata.
-std::string FrameRecord::write_rigid_mill() const {
+std::string FrameRecord::write_rigid_mill(const analysis::LinerWear* wear) const {
   const dem::DemSystem& dem = p_.balls->dem();
   const Mat3 rot = rotation_z(dem.wall_angle_rad());
-  const std::optional<analysis::LinerWear> wear =
-      p_.wear ? std::optional<analysis::LinerWear>(p_.wear->summed()) : std::nullopt;
   SurfaceFrame frame;
   for (std::size_t w = 0; w < dem.walls_body_frame().size(); ++w)
-    frame.add(dem.walls_body_frame()[w], rot, w, wear ? &*wear : nullptr);
+    frame.add(dem.walls_body_frame()[w], rot, w, wear);
   const std::string name = fmt::format("vtk/mill_{:06}.vtp", frame_);
-  frame.write(p_.folder / name, wear.has_value());
+  frame.write(p_.folder / name, wear != nullptr);
   return name;
 }
 
 // The worn surfaces the mill part leaves out, turned to the drive's angle (the FE lining in its
 // reference shape).
-std::string FrameRecord::write_wear(double angle_rad) const {
-  const analysis::LinerWear wear = p_.wear->summed();
+std::string FrameRecord::write_wear(double angle_rad, const analysis::LinerWear& wear) const {
   const std::size_t first = p_.pulp ? 0 : p_.wear->rigid_surfaces();
   SurfaceFrame frame;
   for (std::size_t w = first; w < wear.meshes().size(); ++w)

@@ -193,8 +193,9 @@ class FrameRecord final : public Observer {
  private:
   void write_frame(double t_s);
   std::string write_balls() const;
-  std::string write_rigid_mill() const;
-  std::string write_wear(double angle_rad) const;
+  // With a wear law, its depths on the surfaces (wear: summed over the ranks).
+  std::string write_rigid_mill(const analysis::LinerWear* wear) const;
+  std::string write_wear(double angle_rad, const analysis::LinerWear& wear) const;
   std::pair<std::string, std::string> write_pulp() const;
   std::string write_structure(double angle_rad) const;
   const RunParts& p_;
