@@ -27,9 +27,10 @@ refused wear.model '"archard", "finnie"' run "$case_file" --quiet --out "$tmp/r3
 refused wear.model "the cycles need a wear law" wear-cycle "$case_file" --cycles 1 \
   --acceleration 1e8 --out "$tmp/c0" --set 'wear.model="none"'
 
-# A SALA slice 0.1 m long, 0.1 s of wear after a short start.
-short=(--set mill.length_m=0.1 --set drive.start_time_s=0.2 --set drive.ramp_time_s=0.2
-  --set analysis.settling_time_s=0.5 --set run.end_time_s=0.6)
+# A SALA slice 0.05 m long (about 150 balls), 0.05 s of wear after a short start: short enough for
+# the sanitizer build, where a ball-step costs about 25 times as much.
+short=(--set mill.length_m=0.05 --set drive.start_time_s=0.05 --set drive.ramp_time_s=0.05
+  --set analysis.settling_time_s=0.15 --set run.end_time_s=0.2)
 out="$tmp/cycles"
 timeout 600 "$bin" wear-cycle "$case_file" --cycles 2 --acceleration 1e8 --out "$out" --quiet \
   --no-plots "${short[@]}" >"$tmp/out" 2>"$tmp/err" || fail "wear-cycle: $(cat "$tmp/err")"
@@ -52,10 +53,11 @@ refused --acceleration "as the cycles already in" wear-cycle "$case_file" --cycl
   --acceleration 2e8 --out "$out" --no-plots "${short[@]}"
 refused --acceleration "wear.max_lifter_fraction_per_cycle" wear-cycle "$case_file" --cycles 1 \
   --acceleration 1e13 --out "$tmp/fast" --quiet --no-plots "${short[@]}"
-# The FE lining wears on its contact faces, its lifter bars apart, and the frames show it.
+# The FE lining wears on its contact faces, its lifter bars apart, and the frames show it (a slice
+# 0.06 m long: two elements along the axis).
 fe="$tmp/fe"
 timeout 300 "$bin" run "$src/cases/sala/dry-elastic.toml" --quiet --out "$fe" --end-time 0.05 \
-  --set drive.start_time_s=0.01 --set drive.ramp_time_s=0.01 --set analysis.settling_time_s=0.02 \
+  --set mill.length_m=0.06 --set drive.start_time_s=0.01 --set drive.ramp_time_s=0.01 --set analysis.settling_time_s=0.02 \
   --set output.vtk_interval_s=0.05 --set 'wear.model="archard"' >"$tmp/out" 2>"$tmp/err" ||
   fail "FE lining run: $(cat "$tmp/err")"
 awk -F, '$1 == "fe_lining" && $2 == -1 && $5 > 0 { found = 1 } END { exit !found }' \
