@@ -83,7 +83,8 @@ bool run_cycle(const WearCycleArgs& args, const fs::path& dir, int k) {
 // liner written), in cycle order.
 void write_tables(const fs::path& out, double acceleration, double shell_radius_m) {
   std::string cycles =
-      "cycle,life_h,torque_mean_Nm,torque_std_Nm,power_net_W,wear_volume_m3,"
+      "cycle,life_h,torque_mean_Nm,torque_mean_se_Nm,torque_std_Nm,power_net_W,power_net_se_W,"
+      "wear_volume_m3,"
       "lifter_wear_rate_max_mm_per_1000h,lifters\n";
   std::string profiles =
       "cycle,life_h,lifter,centre_angle_deg,height_m,leading_face_angle_deg,"
@@ -118,9 +119,15 @@ void write_tables(const fs::path& out, double acceleration, double shell_radius_
     if (completed(dir)) {
       const nlohmann::json s = io::read_json(dir / "summary.json");
       window_s = s.value("wear_window_s", 0.0);
-      cycles += fmt::format("{},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", k, life_h,
-                            s.value("torque_mean_Nm", 0.0), s.value("torque_std_Nm", 0.0),
-                            s.value("power_net_W", 0.0), s.value("wear_volume_m3", 0.0),
+      // The standard errors are empty where the window held fewer than two lifter passages.
+      const auto se = [&](const char* key) {
+        return s.contains(key) && s[key].is_number() ? fmt::format("{:.9g}", s[key].get<double>())
+                                                     : std::string();
+      };
+      cycles += fmt::format("{},{:.6g},{:.9g},{},{:.9g},{:.9g},{},{:.9g},{:.9g},{}\n", k, life_h,
+                            s.value("torque_mean_Nm", 0.0), se("torque_mean_se_Nm"),
+                            s.value("torque_std_Nm", 0.0), s.value("power_net_W", 0.0),
+                            se("power_net_se_W"), s.value("wear_volume_m3", 0.0),
                             s.value("liner_wear_rate_max_mm_per_1000h", 0.0), lifters.size());
       depth = study::liner_depths((dir / "wear_map.csv").string(), liner);
       for (double& d : depth) d *= acceleration;

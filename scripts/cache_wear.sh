@@ -22,20 +22,6 @@ for d in "$src"/cycle_*/; do
   cp "$d"/torque.csv "$d"/wear.csv "$d"/summary.json "$dst/$name"/
 done
 cp "$src"/cycle_00/wear_map.csv "$dst"/cycle_00/
-# What the report needs to batch the torque: the window's start, the lifter passage, the speed.
-"$py" - "$dst" "$command" <<'PY'
-import json, math, sys, tomllib
-dst, command = sys.argv[1], sys.argv[2]
-s = json.load(open(f"{dst}/cycle_00/summary.json"))
-rpm = s["speed_rpm"]
-lifters = 4
-try:
-    sc = tomllib.load(open(s["scenario"], "rb"))
-    lifters = sc.get("mill", {}).get("lifters", {}).get("count", lifters)
-except (OSError, KeyError, tomllib.TOMLDecodeError):
-    pass
-json.dump({"command": command, "window_start_s": s["averaging_window_s"][0],
-           "passage_s": 60.0 / (rpm * lifters), "omega_rad_s": rpm * 2 * math.pi / 60},
-          open(f"{dst}/cycles.json", "w"), indent=2)
-PY
-du -sh "$dst"
+# The command that made it, for the report.
+"$py" -c 'import json, sys; json.dump({"command": sys.argv[2]}, open(sys.argv[1], "w"), indent=2)' \
+  "$dst/cycles.json" "$command"

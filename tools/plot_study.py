@@ -10,6 +10,8 @@ study.json's "results" that at least one completed case has, with one panel per 
   - one-at-a-time design: the key's own cases (the others at their baseline), one line;
   - full design: one line per combination of the other keys' values (for two keys: one line per
     value of the other key).
+The mean torque and the net power carry bars of ±1.96 standard errors (95 %) where the cases'
+summaries have them (torque_mean_se_Nm, power_net_se_W: batch means over lifter passages).
 Values that are not numbers (scenario files of a "base" entry, strings) are plotted as categories.
 Failed and unfinished cases are left out. Without matplotlib it prints a warning and exits 0.
 """
@@ -29,6 +31,10 @@ except ImportError:
     print("plot_study.py: warning: matplotlib is not installed; no plots (study.csv is written)",
           file=sys.stderr)
     sys.exit(0)
+
+
+# The standard error that goes with a result, from the same summary.
+STANDARD_ERROR = {"torque_mean_Nm": "torque_mean_se_Nm", "power_net_W": "power_net_se_W"}
 
 
 def number(text):
@@ -89,7 +95,8 @@ def main():
                         continue
                     label = c["values"][key]
                     x = float(cats.index(label)) if cats else number(label)
-                    pts.append((x, y))
+                    se = number(by_id[c["id"]].get(STANDARD_ERROR.get(result, "")))
+                    pts.append((x, y, 1.96 * se if se is not None else 0.0))
                 if not pts:
                     continue
                 pts.sort()
@@ -98,7 +105,11 @@ def main():
                     for j in range(len(factors))
                     if j != k and design["design"] == "full"
                 )
-                ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=name or None)
+                if any(p[2] > 0.0 for p in pts):
+                    ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts],
+                                fmt="o-", capsize=3, label=name or None)
+                else:
+                    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=name or None)
             if cats:
                 ax.set_xticks(range(len(cats)))
                 ax.set_xticklabels(cats)
@@ -107,7 +118,8 @@ def main():
             ax.grid(True, alpha=0.3)
             if any(ax.get_legend_handles_labels()[1]):
                 ax.legend(fontsize="small")
-        fig.suptitle(f"study {design['name']}: {result}")
+        bars = " (bars: 95 %, ±1.96 standard errors)" if result in STANDARD_ERROR else ""
+        fig.suptitle(f"study {design['name']}: {result}{bars}")
         fig.tight_layout()
         path = os.path.join(folder, f"plot_{result}.png")
         fig.savefig(path, dpi=110)

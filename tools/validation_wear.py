@@ -19,26 +19,6 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
-def batch_power(torque_csv, window_start_s, passage_s, omega_rad_s):
-    """Mean net power and its standard error from batch means over lifter passages."""
-    rows = [r for r in read_rows(torque_csv) if float(r["time_s"]) > window_start_s]
-    if not rows:
-        return None, None
-    # Whole passages only: a part of one would weigh its angles unevenly.
-    whole = int((float(rows[-1]["time_s"]) - window_start_s) / passage_s + 1e-6)
-    batches = {}
-    for r in rows:
-        k = int((float(r["time_s"]) - window_start_s) / passage_s - 1e-9)
-        if k < whole:
-            batches.setdefault(k, []).append(float(r["torque_Nm"]))
-    means = [sum(v) / len(v) for k, v in sorted(batches.items())]
-    if len(means) < 2:
-        return None, None
-    m = sum(means) / len(means)
-    var = sum((x - m) ** 2 for x in means) / (len(means) - 1)
-    return m * omega_rad_s, math.sqrt(var / len(means)) * omega_rad_s
-
-
 def liggghts_part(page, folder, outcomes):
     path = os.path.join(folder, "wear_comparison.json")
     page.add("### Side by side with LIGGGHTS 3.8", "")
@@ -93,16 +73,16 @@ def cycles_part(page, folder, outcomes):
     meta = json.load(open(os.path.join(folder, "cycles.json")))
     page.add(f"`{meta['command']}`: the dry SALA mill with Archard wear, each cycle one "
              "revolution after settling; the liner then recedes by the acceleration times the "
-             "depth the cycle wore (docs/theory.md §17). Net power with its standard error from "
-             "batch means over lifter passages of the cycle's torque.csv.", "")
+             "depth the cycle wore (docs/theory.md §17). Net power with its standard error by "
+             "batch means over lifter passages (`power_net_se_W` of cycles.csv).", "")
     page.add("| cycle | liner life (h) | net power (W) | change from cycle 0 | worn volume (m³) "
              "| lifter height, mean (mm) | leading face angle, mean (°) |",
              "|---|---|---|---|---|---|---|")
     powers = []
     for r in cycles:
         k = int(r["cycle"])
-        p, se = batch_power(os.path.join(folder, f"cycle_{k:02d}", "torque.csv"),
-                            meta["window_start_s"], meta["passage_s"], meta["omega_rad_s"])
+        p = float(r["power_net_W"])
+        se = float(r["power_net_se_W"]) if r.get("power_net_se_W") else float("nan")
         powers.append((p, se))
         bars = [b for b in profiles if int(b["cycle"]) == k]
         h = sum(float(b["height_m"]) for b in bars) / max(1, len(bars))

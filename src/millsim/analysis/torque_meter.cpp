@@ -136,6 +136,20 @@ void TorqueMeter::add(double time_s, double dt_s, double mill_angle_rad, double 
   state_.has_last_torque = true;
 }
 
+double TorqueMeter::steady_state_from_s() const {
+  const auto& samples = state_.samples;
+  const double same_instant_s = kSameInstantFraction / settings_.sample_rate_hz;
+  std::vector<double> series;
+  std::size_t j0 = samples.size();
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].time_s >= settings_.transient_search_from_s - same_instant_s) {
+      if (j0 == samples.size()) j0 = i;
+      series.push_back(samples[i].torque_Nm);
+    }
+  if (series.empty()) return TorqueResult::kNaN;
+  return samples[j0 + mser5_truncation(series)].time_s;
+}
+
 TorqueResult TorqueMeter::result() const {
   TorqueResult r;
   r.bin_width_deg = bins_.width_deg();
@@ -144,8 +158,11 @@ TorqueResult TorqueMeter::result() const {
 
   const auto& samples = state_.samples;
   const double same_instant_s = kSameInstantFraction / settings_.sample_rate_hz;
+  r.steady_state_from_s = steady_state_from_s();
+  double from_s = settings_.settling_time_s;
+  if (settings_.settling_auto && r.steady_state_from_s > from_s) from_s = r.steady_state_from_s;
   const auto first = std::find_if(samples.begin(), samples.end(), [&](const TorqueSample& s) {
-    return s.time_s >= settings_.settling_time_s - same_instant_s;
+    return s.time_s >= from_s - same_instant_s;
   });
   if (first == samples.end()) return r;
   const std::size_t i0 = static_cast<std::size_t>(first - samples.begin());
@@ -208,16 +225,6 @@ TorqueResult TorqueMeter::result() const {
         std::lround(batch_angle / r.mean_omega_rad_s * settings_.sample_rate_hz));
     r.mean_torque_se_Nm = batch_means_standard_error(window, std::max<std::size_t>(per_batch, 1));
   }
-  // The end of the transient, from full speed on.
-  std::vector<double> series;
-  std::size_t j0 = samples.size();
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    if (samples[i].time_s >= settings_.transient_search_from_s - same_instant_s) {
-      if (j0 == samples.size()) j0 = i;
-      series.push_back(samples[i].torque_Nm);
-    }
-  if (!series.empty()) r.steady_state_from_s = samples[j0 + mser5_truncation(series)].time_s;
-
   for (std::size_t b = 0; b < bins_.count(); ++b) {
     if (r.bin_samples[b] > 0)
       r.bin_torque_Nm[b] = bin_sum[b] / static_cast<double>(r.bin_samples[b]);

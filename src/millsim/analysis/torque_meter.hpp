@@ -1,6 +1,6 @@
 // TorqueMeter: turns the simulated drive torque into what the SALA laboratory mill's load cell
-// reports (the SALA reference case, docs/validation.md): fixed-rate samples, averaged over time and over the mill's angular
-// position.
+// reports (the SALA reference case, docs/validation.md): fixed-rate samples, averaged over time and
+// over the mill's angular position.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +28,9 @@ struct TorqueMeterSettings {
   double sample_rate_hz = 100.0;  // SALA data acquisition rate
   int angle_bins = 180;           // 2° bins over one turn
   double settling_time_s = 0.0;   // samples before this time are not averaged
+  // The window opens where the torque becomes stationary (steady_state_from_s), if that is later
+  // than settling_time_s.
+  bool settling_auto = false;
   SamplingMode mode = SamplingMode::interval_mean;
   // The batches of the mean's standard error: this much mill rotation each (a lifter passage);
   // 0: one revolution.
@@ -113,6 +116,9 @@ class TorqueMeter {
 
   const std::vector<TorqueSample>& samples() const { return state_.samples; }
   TorqueResult result() const;
+  // Where the sampled torque becomes stationary: MSER-5 over the samples from
+  // transient_search_from_s (NaN before the first of them).
+  double steady_state_from_s() const;
 
   const TorqueMeterSettings& settings() const { return settings_; }
   const TorqueMeterState& state() const { return state_; }

@@ -75,6 +75,13 @@ void check_range(const Schema& schema, const KeySpec& spec, double v, const std:
                                  spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit));
 }
 
+// What a number key that also takes words expects: "a number in [0, 1e+06] s or \"auto\"".
+std::string number_or_word(const Schema& schema, const KeySpec& spec) {
+  return fmt::format("a number in {}{} or \"{}\"", schema.range_text(spec),
+                     spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit,
+                     fmt::join(spec.choices, "\", \""));
+}
+
 // Inserts `key = value` into the table, creating sub-tables; the value is TOML text or a string.
 void apply_override(toml::table& root, const std::string& assignment, const Schema& schema) {
   const auto eq = assignment.find('=');
@@ -125,7 +132,12 @@ const Config::Value& Config::get(const std::string& key, KeyType type) const {
 }
 
 double Config::real(const std::string& key) const {
-  return get(key, KeyType::real).real;
+  const Value& v = get(key, KeyType::real);
+  if (!v.string.empty()) throw Error("internal: key " + key + " holds \"" + v.string + "\"");
+  return v.real;
+}
+const std::string& Config::word(const std::string& key) const {
+  return get(key, KeyType::real).string;
 }
 long long Config::integer(const std::string& key) const {
   return get(key, KeyType::integer).integer;
@@ -201,7 +213,18 @@ Config parse_config(const std::string& toml_text, const std::filesystem::path& s
           const std::string where = key + location(node, source);
           switch (spec->type) {
             case KeyType::real:
-              if (!number_of(node, v.real)) throw InputError(where, v.text, type_name(spec->type));
+              // A number key with choices also takes those words (e.g. "auto").
+              if (const auto* s = node.as_string(); s && !spec->choices.empty()) {
+                if (std::find(spec->choices.begin(), spec->choices.end(), s->get()) ==
+                    spec->choices.end())
+                  throw InputError(where, v.text, number_or_word(schema, *spec));
+                v.string = s->get();
+                break;
+              }
+              if (!number_of(node, v.real))
+                throw InputError(
+                    where, v.text,
+                    spec->choices.empty() ? type_name(spec->type) : number_or_word(schema, *spec));
               check_range(schema, *spec, v.real, v.text);
               break;
             case KeyType::integer: {

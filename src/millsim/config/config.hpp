@@ -14,6 +14,9 @@ namespace millsim::config {
 class Config {
  public:
   double real(const std::string& key) const;
+  // The word a number key was given instead of a number (one of its spec's choices, e.g. "auto"),
+  // or "" when it holds a number.
+  const std::string& word(const std::string& key) const;
   long long integer(const std::string& key) const;
   bool boolean(const std::string& key) const;
   const std::string& string(const std::string& key) const;

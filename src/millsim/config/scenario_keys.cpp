@@ -493,9 +493,17 @@ void add_analysis_keys(Schema& s) {
                  "Sampling rate of the torque signal (the experiment's 100 Hz)."));
   s.add(integer("analysis.angle_bins", "180", 1, 36000,
                 "Bins of the mill angle for the angle-resolved torque (180 bins of 2°)."));
-  s.add(real("analysis.settling_time_s", "1.5", "s", 0.0, 1e6,
-             "Samples before this time are excluded from all averages; averages use whole "
-             "revolutions after it. Must be after the ramp and before the end."));
+  {
+    KeySpec k = real(
+        "analysis.settling_time_s", "1.5", "s", 0.0, 1e6,
+        "Samples before this time are excluded from all averages; averages use whole "
+        "revolutions after it. Must be after the ramp and before the end. `\"auto\"`: the torque "
+        "averages start where the sampled torque becomes stationary (MSER-5 from full speed, "
+        "reported as `steady_state_from_s`); the other averages (wear, impacts, probes, pulp) "
+        "then start at full speed, drive.start_time_s + drive.ramp_time_s.");
+    k.choices = {"auto"};
+    s.add(k);
+  }
   s.add(
       text("analysis.sampling", "\"interval_mean\"", {"interval_mean", "instantaneous"},
            "`interval_mean`: each sample is the mean of the full-rate torque over its sampling "

@@ -109,7 +109,9 @@ std::string Schema::markdown() const {
     for (const auto& k : keys_) {
       if (k.key.substr(0, k.key.rfind('.')) != section) continue;
       std::string allowed;
-      if (!k.choices.empty())
+      if (!k.choices.empty() && k.type == KeyType::real)
+        allowed = fmt::format("{} or `\"{}\"`", range_text(k), fmt::join(k.choices, "\"`, `\""));
+      else if (!k.choices.empty())
         allowed = fmt::format("`{}`", fmt::join(k.choices, "`, `"));
       else if (k.type == KeyType::real || k.type == KeyType::integer ||
                k.type == KeyType::real_list || k.type == KeyType::integer_list)

@@ -21,7 +21,8 @@ struct KeySpec {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   bool max_exclusive = false;
-  std::vector<std::string> choices;  // allowed strings, if restricted
+  std::vector<std::string>
+      choices;  // allowed strings, if restricted; a real key: words it takes too
   std::string doc;
 };
 

@@ -19,7 +19,6 @@ AnalysisSettings analysis_settings(const config::Config& c) {
   AnalysisSettings a;
   a.torque.sample_rate_hz = c.real("analysis.sample_rate_hz");
   a.torque.angle_bins = static_cast<int>(c.integer("analysis.angle_bins"));
-  a.torque.settling_time_s = c.real("analysis.settling_time_s");
   a.sampling = c.string("analysis.sampling");
   a.torque.mode = a.sampling == "instantaneous" ? analysis::SamplingMode::instantaneous
                                                 : analysis::SamplingMode::interval_mean;
@@ -31,6 +30,15 @@ AnalysisSettings analysis_settings(const config::Config& c) {
   const long long lifters = c.integer("mill.lifters.count");
   a.torque.batch_angle_rad = lifters > 0 ? 2.0 * kPi / static_cast<double>(lifters) : 0.0;
   const double end_time_s = c.real("run.end_time_s");
+  // "auto": the torque window opens where the torque is stationary, every other one at full speed.
+  a.torque.settling_auto = c.word("analysis.settling_time_s") == "auto";
+  a.torque.settling_time_s =
+      a.torque.settling_auto ? drive_full : c.real("analysis.settling_time_s");
+  if (a.torque.settling_auto && drive_full >= end_time_s)
+    throw InputError("analysis.settling_time_s", "\"auto\"",
+                     fmt::format("a run that ends after full speed: run.end_time_s = {} s is not "
+                                 "after drive.start_time_s + drive.ramp_time_s = {} s",
+                                 num(end_time_s), num(drive_full)));
   // Far below any time step: the sum's round-off (0.4 + 0.2 > 0.6) is not a shortfall.
   constexpr double kTimeTolerance_s = 1e-9;
   if (a.torque.settling_time_s < drive_full - kTimeTolerance_s)

@@ -75,11 +75,13 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
                                ? io::read_json(run_dir / "summary.json")
                                : nlohmann::json::object();
   put_torque_result(summary, r);
-  summary["postprocessed"] = {{"sample_rate_hz", settings.sample_rate_hz},
-                              {"angle_bins", settings.angle_bins},
-                              {"settling_time_s", settings.settling_time_s},
-                              {"sampling", keys.sampling},
-                              {"source", source.filename().string()}};
+  summary["postprocessed"] = {
+      {"sample_rate_hz", settings.sample_rate_hz},
+      {"angle_bins", settings.angle_bins},
+      {"settling_time_s",
+       settings.settling_auto ? nlohmann::json("auto") : nlohmann::json(settings.settling_time_s)},
+      {"sampling", keys.sampling},
+      {"source", source.filename().string()}};
   io::write_json_atomic(run_dir / "summary.json", summary);
   return summary;
 }

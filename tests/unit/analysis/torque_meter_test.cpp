@@ -84,7 +84,8 @@ constexpr double kDt_s = 1e-4;  // 100 steps per 100 Hz sample
 constexpr long kStepsPerSecond = 10000;
 // 100°/s turns the mill exactly 1° per 100 Hz sample: 2 samples per 2° bin, 360 per revolution.
 const UniformRotation kAligned{100.0 * kRadPerDeg, 0.5 * kRadPerDeg};
-// The reference case: 75 % of the SALA critical speed N_c = 42.3/√D rpm, D = 0.3 m (the SALA reference case, docs/validation.md).
+// The reference case: 75 % of the SALA critical speed N_c = 42.3/√D rpm, D = 0.3 m (the SALA
+// reference case, docs/validation.md).
 const UniformRotation kSala{0.75 * 42.3 / std::sqrt(0.3) * 2.0 * kPi / 60.0, 0.0};
 
 TEST(TorqueMeter, SamplesAt100HzWithTheMillAngleAtTheSampleInstant) {
@@ -233,6 +234,31 @@ TEST(TorqueMeter, SettlingTimeIsExcluded) {
   EXPECT_EQ(r.sample_count, 720u);
   EXPECT_NEAR(r.mean_torque_Nm, kA_Nm, kTight * kA_Nm);
   for (std::size_t b = 0; b < 180; ++b) EXPECT_GT(r.bin_torque_Nm[b], 0.0);
+}
+
+TEST(TorqueMeter, AutomaticSettlingOpensTheWindowAfterAKnownTransient) {
+  // τ(θ) plus a start-up transient T·exp(−t/t0), T = 500 N·m, t0 = 0.3 s: ten times the
+  // stationary torque at first. Averaged from t = 0, the transient biases the 9-s mean by
+  // T·t0/9 s ≈ 17 N·m. The automatic window must open after the transient has decayed below the
+  // stationary part's own swing (b + c = 15 N·m, at t = 1.05 s) and recover the level a to 1 %
+  // (what is left of the transient after 1.05 s biases an 8-s window by at most 0.56 N·m).
+  constexpr double kT_Nm = 500.0, kT0_s = 0.3;
+  TorqueMeterSettings settings;
+  settings.settling_auto = true;
+  TorqueMeter meter = started_meter(settings, kAligned);
+  TorqueMeter fixed = started_meter({}, kAligned);
+  const StepTorque with_transient = [&](double t_a, double t_b) {
+    return exact_step_torque(kAligned, SamplingMode::interval_mean, t_a, t_b) +
+           kT_Nm * std::exp(-t_b / kT0_s);
+  };
+  feed(meter, kAligned, kDt_s, 1, 10 * kStepsPerSecond, with_transient);
+  feed(fixed, kAligned, kDt_s, 1, 10 * kStepsPerSecond, with_transient);
+  const TorqueResult r = meter.result();
+  ASSERT_TRUE(r.valid);
+  EXPECT_GE(r.steady_state_from_s, kT0_s * std::log(kT_Nm / (kB_Nm + kC_Nm)));
+  EXPECT_NEAR(r.window_start_s, r.steady_state_from_s, 0.01 + 1e-12);
+  EXPECT_NEAR(r.mean_torque_Nm, kA_Nm, 0.01 * kA_Nm);
+  EXPECT_GT(fixed.result().mean_torque_Nm - kA_Nm, 10.0);
 }
 
 TEST(TorqueMeter, PowerIsTorqueTimesOmega) {

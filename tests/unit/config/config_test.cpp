@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "millsim/config/config.hpp"
-#include "millsim/dem/contact_law.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/dem/contact_law.hpp"
 #include "millsim/sim/scenario.hpp"
 
 using millsim::InputError;
@@ -113,6 +113,28 @@ TEST(Scenario, SettlingAtTheEndOfTheRampIsAccepted) {
   expect_input_error(
       "[drive]\nstart_time_s = 0.4\nramp_time_s = 0.2\n[analysis]\nsettling_time_s = 0.5999\n",
       {"analysis.settling_time_s", "ramp"});
+}
+
+TEST(Config, ANumberKeyTakesItsWords) {
+  // analysis.settling_time_s is a time or "auto", in the file or by --set.
+  const auto file = parse_config("[analysis]\nsettling_time_s = \"auto\"\n", "case.toml", {});
+  EXPECT_EQ(file.word("analysis.settling_time_s"), "auto");
+  const auto set = parse_config("", "case.toml", {"analysis.settling_time_s=auto"});
+  EXPECT_EQ(set.word("analysis.settling_time_s"), "auto");
+  const auto number = parse_config("", "case.toml", {"analysis.settling_time_s=2"});
+  EXPECT_EQ(number.word("analysis.settling_time_s"), "");
+  EXPECT_DOUBLE_EQ(number.real("analysis.settling_time_s"), 2.0);
+  expect_input_error(
+      "[analysis]\nsettling_time_s = \"soon\"\n",
+      {"analysis.settling_time_s", "\"soon\"", "a number in [0, 1e+06] s or \"auto\""});
+  expect_input_error("[analysis]\nsettling_time_s = true\n",
+                     {"analysis.settling_time_s", "or \"auto\""});
+  // "auto" opens the window at full speed at the earliest: the run must go on past it.
+  expect_input_error("[analysis]\nsettling_time_s = \"auto\"\n[run]\nend_time_s = 0.5\n",
+                     {"analysis.settling_time_s", "run.end_time_s = 0.5 s"});
+  const auto s = millsim::sim::build_scenario(file);
+  EXPECT_TRUE(s.torque.settling_auto);
+  EXPECT_DOUBLE_EQ(s.torque.settling_time_s, 0.6);  // full speed: the other averages start here
 }
 
 TEST(Scenario, SpeedFromFractionOfCritical) {
