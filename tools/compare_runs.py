@@ -15,7 +15,8 @@ import sys
 
 # Results of the machine, not of the simulation.
 TIMING_KEYS = {"wall_time_s", "threads", "time_split_s", "ball_steps_per_s",
-               "element_steps_per_s", "pulp_particle_steps_per_s"}
+               "element_steps_per_s", "pulp_particle_steps_per_s",
+               "charge_placement_wall_s"}
 # Files written by the run that depend on the wall clock, or are not results.
 SKIP_FILES = {"stdout.txt", "stderr.txt"}
 LARGE_BYTES = 256 * 1024

@@ -38,9 +38,12 @@ refused charge.diameter_m "20 m × 50 m" mill.inner_diameter_m=20 mill.length_m=
   charge.filling_fraction=0.0001
 # Torque samples kept in memory beyond any machine.
 refused analysis.sample_rate_hz "torque samples" run.end_time_s=1e5 analysis.sample_rate_hz=1e5
-# A charge that cannot be placed.
-refused charge.filling_fraction "fits the initial lattice" charge.filling_fraction=0.6 \
+# A charge that cannot be placed: beyond the close-packed layers with 5 % gaps, and beyond the
+# densest packing of spheres inside 30 mm lifters.
+refused charge.filling_fraction "close-packed layers" charge.filling_fraction=0.6 \
   charge.bed_porosity=0.2
+refused charge.filling_fraction "densest packing" charge.filling_fraction=0.6 \
+  charge.bed_porosity=0.2 mill.lifters.height_m=0.03 mill.lifters.width_m=0.03
 # Zero, negative and near-zero material constants.
 for v in 0 -7800 1e-300; do refused balls.density_kg_m3 "[1, 100000]" balls.density_kg_m3=$v; done
 refused mill.material.density_kg_m3 "[1, 100000]" mill.material.density_kg_m3=0

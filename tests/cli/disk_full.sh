@@ -25,7 +25,7 @@ grep -q -- "--resume" "$tmp/err" || fail "the checkpoint is not pointed to: $(ca
 /usr/bin/python3 - "$tmp/whole" "$tmp/full" <<'PY' || fail "the resumed run differs"
 import json, sys
 a, b = (json.load(open(f"{d}/summary.json")) for d in sys.argv[1:])
-machine = {"wall_time_s", "ball_steps_per_s", "threads", "restarts"}
+machine = {"wall_time_s", "ball_steps_per_s", "threads", "restarts", "charge_placement_wall_s"}
 assert not [k for k in a if k not in machine and a[k] != b[k]]
 for f in ["torque.csv", "torque_full.csv", "energy.csv"]:
     assert open(f"{sys.argv[1]}/{f}", "rb").read() == open(f"{sys.argv[2]}/{f}", "rb").read(), f

@@ -20,7 +20,7 @@ same() {  # same results and files as the uninterrupted run
 import json, sys, os
 a, b = sys.argv[1], sys.argv[2]
 sa, sb = json.load(open(f"{a}/summary.json")), json.load(open(f"{b}/summary.json"))
-machine = {"wall_time_s", "ball_steps_per_s", "threads", "restarts"}
+machine = {"wall_time_s", "ball_steps_per_s", "threads", "restarts", "charge_placement_wall_s"}
 diff = [k for k in sa if k not in machine and sa[k] != sb.get(k)]
 assert not diff, f"summary keys differ: {diff}"
 assert sb["completed"] is True and sb["restarts"] >= 1 and sa["torque_valid"] is True

@@ -29,6 +29,12 @@ missing = [k for k in need if k not in s]
 assert not missing, f"summary lacks {missing}"
 assert s["completed"] is True
 assert s["balls"] == 228, s["balls"]
+# The placement and the bed it settled into at drive.start_time_s (a thin bed of J = 0.05: no core).
+assert s["charge_placement"] == "lattice", s["charge_placement"]
+assert s["charge_placement_wall_s"] >= 0.0
+assert abs(s["bed_measured_at_s"] - 0.1) < 1e-3, s["bed_measured_at_s"]
+assert 0.0 < s["bed_filling_measured"] < 0.2, s["bed_filling_measured"]
+assert 0.3 < s["bed_porosity_measured"] < 0.9, s["bed_porosity_measured"]
 # The sampled series: 100 Hz from t = 0.
 import csv
 rows = list(csv.DictReader(open(os.path.join(run, "torque.csv"))))

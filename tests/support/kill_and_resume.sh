@@ -24,7 +24,7 @@ kill_and_resume_matches() {
   /usr/bin/python3 - "$whole" "$killed" "$machine" "$files" <<'PY' || fail "the resumed run differs"
 import json, sys
 a, b = sys.argv[1], sys.argv[2]
-machine, files = set(sys.argv[3].split()) | {"wall_time_s", "threads", "restarts"}, sys.argv[4].split()
+machine, files = set(sys.argv[3].split()) | {"wall_time_s", "threads", "restarts", "charge_placement_wall_s"}, sys.argv[4].split()
 sa, sb = json.load(open(f"{a}/summary.json")), json.load(open(f"{b}/summary.json"))
 diff = [k for k in sa if k not in machine and sa[k] != sb.get(k)]
 assert not diff, f"summary keys differ: {diff}"

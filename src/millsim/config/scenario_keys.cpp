@@ -176,23 +176,43 @@ void add_charge_keys(Schema& s) {
              true));
   s.add(
       real("charge.bed_porosity", "0.4", "-", 0.2, 0.8, "Void fraction of the ball bed at rest."));
-  s.add(text("charge.size_distribution", "\"mono\"", {"mono", "uniform", "list"},
+  s.add(text("charge.size_distribution", "\"mono\"",
+             {"mono", "uniform", "list", "gaudin_schuhmann", "rosin_rammler"},
              "`mono`: all balls of `diameter_m`; `uniform`: diameters uniformly distributed in "
              "[`diameter_min_m`, `diameter_max_m`] by number; `list`: exactly `counts[i]` balls of "
-             "`sizes_m[i]`."));
+             "`sizes_m[i]`, or the filling shared by `mass_fractions`; `gaudin_schuhmann`: mass "
+             "passing size d ∝ d^m on [`diameter_min_m`, `diameter_max_m`], m = `size_exponent` "
+             "(Bond's equilibrium charge, m = 3.84); `rosin_rammler`: mass passing 1 − "
+             "exp(−(d/`rosin_rammler_size_m`)^n), n = `size_exponent`, truncated to the same "
+             "range. The by-mass forms are sampled at equally spaced quantiles of the number "
+             "distribution: the sizes follow it without sampling noise."));
   s.add(positive("charge.diameter_m", "0.020", "m", 10.0, "Ball diameter of a `mono` charge."));
-  s.add(
-      positive("charge.diameter_min_m", "", "m", 10.0, "Smallest diameter of a `uniform` charge."));
-  s.add(
-      positive("charge.diameter_max_m", "", "m", 10.0, "Largest diameter of a `uniform` charge."));
+  s.add(positive("charge.diameter_min_m", "", "m", 10.0,
+                 "Smallest diameter of a `uniform`, `gaudin_schuhmann` or `rosin_rammler` "
+                 "charge."));
+  s.add(positive("charge.diameter_max_m", "", "m", 10.0,
+                 "Largest diameter of a `uniform`, `gaudin_schuhmann` or `rosin_rammler` charge "
+                 "(for a make-up charge, the make-up ball)."));
+  s.add(positive("charge.size_exponent", "3.84", "-", 20.0,
+                 "`gaudin_schuhmann`: the distribution modulus m (Bond 1958, Min. Eng. 10:592: "
+                 "3.84 for the equilibrium charge of a mill fed one make-up size); "
+                 "`rosin_rammler`: the spread n."));
+  s.add(positive("charge.rosin_rammler_size_m", "", "m", 10.0,
+                 "`rosin_rammler`: the size at 63.2 % passing by mass."));
   {
     KeySpec k = positive("charge.sizes_m", "", "m", 10.0, "Ball diameters of a `list` charge.");
     k.type = KeyType::real_list;
     s.add(k);
     KeySpec c = integer("charge.counts", "", 0, 10'000'000,
-                        "Ball counts of a `list` charge, one per size.");
+                        "Ball counts of a `list` charge, one per size (or `mass_fractions`).");
     c.type = KeyType::integer_list;
     s.add(c);
+    KeySpec m = real("charge.mass_fractions", "", "-", 0.0, 1.0,
+                     "Mass shares of a `list` charge, one per size, summing to 1: the balls of "
+                     "`filling_fraction` shared by mass, as a make-up charge is given (instead "
+                     "of `counts`).");
+    m.type = KeyType::real_list;
+    s.add(m);
   }
   s.add(integer("charge.max_balls", "2000000", 1, 1e8,
                 "Refuse scenarios with more balls than this (guards against typos). Whatever its "
@@ -202,9 +222,16 @@ void add_charge_keys(Schema& s) {
       boolean("charge.enabled", "true",
               "false: no balls (a structure-only run, or later a pulp-only run); the [charge] and "
               "[balls] keys are then unused."));
+  s.add(text("charge.placement", "\"auto\"", {"auto", "lattice", "layers"},
+             "Initial placement of the balls, which then fall and settle at rest until "
+             "drive.start_time_s. `lattice`: a cubic lattice spaced by the largest ball, lowest "
+             "sites first; `layers`: horizontal close-packed layers from the bottom up, the "
+             "balls sorted by size, each layer spaced by its largest ball (holds fillings up to "
+             "about J = 0.75 at φ = 0.4 and graded charges); `auto`: the lattice where it holds "
+             "the charge, layers where not."));
   s.add(real("charge.placement_gap", "0.05", "-", 0.0, 1.0,
-             "Initial lattice spacing is (1 + gap) × the largest diameter; balls are jittered by "
-             "a fraction of the gap, placed lowest first, then fall and settle."));
+             "Clearance between placed balls, a fraction of the lattice's (or layer's) largest "
+             "diameter; balls are jittered by a fraction of it."));
 }
 
 // [structure]: the lining and lifters as explicit finite elements (docs/theory.md, sec. 11).

@@ -43,6 +43,7 @@ RunAssembly::RunAssembly(const Scenario& s, const DriveProfile& drive, const Com
   owned_observers_.push_back(std::make_unique<ImpactRecord>(parts));
   owned_observers_.push_back(std::make_unique<EnergyRecord>(parts));
   owned_observers_.push_back(std::make_unique<ShapeRecord>(parts));
+  owned_observers_.push_back(std::make_unique<BedRecord>(parts));
   owned_observers_.push_back(std::make_unique<ProbeRecord>(parts, *b.probes));
   if (s.wear.on() && balls_) {
     owned_observers_.push_back(std::make_unique<WearRecord>(parts));

@@ -8,6 +8,7 @@
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/core/parallel.hpp"
+#include "millsim/core/wall_clock.hpp"
 #include "millsim/geometry/stl.hpp"
 #include "millsim/sim/charge.hpp"
 #include "millsim/sim/limits.hpp"
@@ -117,7 +118,10 @@ void Simulation::build_dem() {
   const Scenario& s = scenario_;
   std::vector<geometry::TriangleMesh> walls = wall_meshes(s);
   const std::vector<double> diameters = ball_diameters(s);
+  const WallClock::time_point placing = WallClock::now();
+  info_.placement = placement_for(s, diameters) == Placement::layers ? "layers" : "lattice";
   dem::Balls balls = place_charge(s, diameters);
+  info_.placement_wall_s = seconds_since(placing);
 
   // Reference impact speed and the contact laws of the two pairs.
   const double R = s.mill_radius_m();

@@ -8,28 +8,13 @@
 
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
+#include "millsim/sim/charge_layers.hpp"
+#include "millsim/sim/charge_sizes.hpp"
 
 namespace millsim::sim {
 
 namespace {
 
-double drum_volume_m3(const Scenario& s) {
-  const double r = s.mill_radius_m();
-  return kPi * r * r * s.drum.length_m;
-}
-
-// E[d³] of the size distribution (number-weighted).
-double mean_cubed_diameter(const ChargeSpec& c) {
-  if (c.distribution == SizeDistribution::uniform && c.diameter_max_m > c.diameter_min_m) {
-    const double a = c.diameter_min_m, b = c.diameter_max_m;
-    return (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
-  }
-  if (c.distribution == SizeDistribution::uniform) return std::pow(c.diameter_min_m, 3);
-  return std::pow(c.diameter_m, 3);
-}
-
-// Largest double below 2^63, so that llround of anything smaller fits a long long.
-constexpr double kMaxCountAsDouble = 9.2e18;
 // Rows of the initial lattice across the mill, or layers along it, beyond which it is not built.
 constexpr double kMaxLatticeRows = 1e6;
 
@@ -79,14 +64,6 @@ long long row_half_width(const Lattice& l, long long iy) {
 
 }  // namespace
 
-std::string count_key(const ChargeSpec& c) {
-  return c.distribution == SizeDistribution::list ? "charge.counts" : "charge.filling_fraction";
-}
-std::string count_value(const ChargeSpec& c) {
-  return c.distribution == SizeDistribution::list ? fmt::format("[{}]", fmt::join(c.counts, ", "))
-                                                  : fmt::format("{:g}", c.filling_fraction);
-}
-
 double lattice_site_count(const Scenario& s, double d_max_m) {
   const Lattice l = lattice_of(s, d_max_m);
   if (l.too_fine) return std::numeric_limits<double>::infinity();
@@ -96,55 +73,9 @@ double lattice_site_count(const Scenario& s, double d_max_m) {
   return sites;
 }
 
-double ball_count_estimate(const Scenario& s) {
-  const auto& c = s.charge;
-  if (c.distribution == SizeDistribution::list) {
-    double n = 0.0;
-    for (long long k : c.counts) n += static_cast<double>(k);
-    return n;
-  }
-  const double v_ball = kPi / 6.0 * mean_cubed_diameter(c);
-  return c.filling_fraction * (1.0 - c.bed_porosity) * drum_volume_m3(s) / v_ball;
-}
+namespace {
 
-long long ball_count_for_filling(const Scenario& s) {
-  const auto& c = s.charge;
-  if (c.distribution == SizeDistribution::list) {
-    long long n = 0;
-    for (long long k : c.counts) n += k;
-    return n;
-  }
-  const double n = ball_count_estimate(s);
-  // Beyond the range of long long (balls of a nanometre): saturate instead of overflowing.
-  if (!(n < kMaxCountAsDouble)) return std::numeric_limits<long long>::max();
-  return static_cast<long long>(std::llround(n));
-}
-
-std::vector<double> ball_diameters(const Scenario& s) {
-  const auto& c = s.charge;
-  const long long n = ball_count_for_filling(s);
-  if (n < 1)
-    throw InputError(count_key(c), count_value(c), "a filling that holds at least one ball");
-  if (n > c.max_balls)
-    throw InputError(count_key(c), count_value(c),
-                     fmt::format("a charge of at most charge.max_balls = {} balls ({} requested)",
-                                 c.max_balls, n));
-  std::vector<double> d;
-  d.reserve(static_cast<std::size_t>(n));
-  if (c.distribution == SizeDistribution::list) {
-    for (std::size_t i = 0; i < c.sizes_m.size(); ++i)
-      d.insert(d.end(), static_cast<std::size_t>(c.counts[i]), c.sizes_m[i]);
-  } else if (c.distribution == SizeDistribution::uniform) {
-    std::mt19937_64 rng(s.seed);
-    std::uniform_real_distribution<double> u(c.diameter_min_m, c.diameter_max_m);
-    for (long long i = 0; i < n; ++i) d.push_back(u(rng));
-  } else {
-    d.assign(static_cast<std::size_t>(n), c.diameter_m);
-  }
-  return d;
-}
-
-dem::Balls place_charge(const Scenario& s, const std::vector<double>& diameters_m) {
+dem::Balls place_on_lattice(const Scenario& s, const std::vector<double>& diameters_m) {
   const double d_max = *std::max_element(diameters_m.begin(), diameters_m.end());
   const double gap = s.charge.placement_gap * d_max;
   const Lattice l = lattice_of(s, d_max);
@@ -157,7 +88,8 @@ dem::Balls place_charge(const Scenario& s, const std::vector<double>& diameters_
     throw InputError(
         count_key(s.charge), count_value(s.charge),
         fmt::format("a charge that fits the initial lattice ({:.0f} sites for {} balls); "
-                    "lower the filling or charge.placement_gap",
+                    "lower the filling or charge.placement_gap, or place the balls in "
+                    "close-packed layers (charge.placement = \"layers\" or \"auto\")",
                     sites_total, diameters_m.size()));
   // Lowest sites first (by y, then x, then z): the order in which the rows are walked. Only as
   // many sites as there are balls are made, however large the mill.
@@ -182,6 +114,21 @@ dem::Balls place_charge(const Scenario& s, const std::vector<double>& diameters_
     balls.add(p, 0.5 * diameters_m[i], s.ball_material.density_kg_m3);
   }
   return balls;
+}
+
+}  // namespace
+
+Placement placement_for(const Scenario& s, const std::vector<double>& diameters_m) {
+  if (s.charge.placement != Placement::automatic) return s.charge.placement;
+  const double d_max = *std::max_element(diameters_m.begin(), diameters_m.end());
+  return lattice_site_count(s, d_max) >= static_cast<double>(diameters_m.size())
+             ? Placement::lattice
+             : Placement::layers;
+}
+
+dem::Balls place_charge(const Scenario& s, const std::vector<double>& diameters_m) {
+  return placement_for(s, diameters_m) == Placement::layers ? place_in_layers(s, diameters_m)
+                                                            : place_on_lattice(s, diameters_m);
 }
 
 }  // namespace millsim::sim

@@ -26,6 +26,8 @@ namespace {
 // The neighbour cells of DemSystem have an edge of 2 r_max plus a Verlet skin of 0.1 r_max
 // (src/millsim/dem/system.cpp); its wall-contact cells have an edge of r_max and reach r_max.
 constexpr double kBallCellRadii = 2.1;
+// The densest packing of equal spheres, π/√18 (Kepler; Hales 2005): no charge holds more.
+constexpr double kDensestPacking = 0.74048;
 // Simulation pads the mill's box by this fraction of its largest extent plus one diameter.
 constexpr double kDomainMarginFraction = 0.05;
 constexpr double kBytesPerCell = sizeof(Index);
@@ -46,6 +48,8 @@ std::string bytes_text(double bytes) {
 const char* size_key(const ChargeSpec& c) {
   switch (c.distribution) {
     case SizeDistribution::uniform:
+    case SizeDistribution::gaudin_schuhmann:
+    case SizeDistribution::rosin_rammler:
       return "charge.diameter_max_m";
     case SizeDistribution::list:
       return "charge.sizes_m";
@@ -56,10 +60,10 @@ const char* size_key(const ChargeSpec& c) {
 }
 
 double largest_diameter_m(const ChargeSpec& c) {
-  if (c.distribution == SizeDistribution::uniform) return c.diameter_max_m;
   if (c.distribution == SizeDistribution::list)
     return c.sizes_m.empty() ? 0.0 : *std::max_element(c.sizes_m.begin(), c.sizes_m.end());
-  return c.diameter_m;
+  if (c.distribution == SizeDistribution::mono) return c.diameter_m;
+  return c.diameter_max_m;
 }
 
 // Radius of the walls' nodes: the shell, or the base corners of the lifters, which stand on the
@@ -166,11 +170,11 @@ void check_run_size(const Scenario& s, double available_bytes) {
   const double d_max = largest_diameter_m(c);
   const std::string count_value = sim::count_value(c);
   const std::string sizes =
-      c.distribution == SizeDistribution::uniform
-          ? fmt::format("{}–{} m", num(c.diameter_min_m), num(c.diameter_max_m))
-          : fmt::format("{} m", num(c.diameter_m));
+      c.distribution == SizeDistribution::mono
+          ? fmt::format("{} m", num(c.diameter_m))
+          : fmt::format("{}–{} m", num(c.diameter_min_m), num(c.diameter_max_m));
   const std::string charge_text =
-      c.distribution == SizeDistribution::list
+      c.distribution == SizeDistribution::list && c.mass_fractions.empty()
           ? fmt::format("the list holds {:.4g} balls", z.balls)
           : fmt::format("a filling of {} of the {} m × {} m mill with {} balls holds {:.4g} balls",
                         num(c.filling_fraction), num(s.drum.inner_diameter_m), num(s.drum.length_m),
@@ -209,11 +213,25 @@ void check_run_size(const Scenario& s, double available_bytes) {
                     bytes_text(available_bytes)));
   }
   const double n = std::round(z.balls);
-  if (z.lattice_sites < n)
+  if (c.placement == Placement::lattice && z.lattice_sites < n)
     throw InputError(count_key(c), count_value,
                      fmt::format("a charge that fits the initial lattice ({:.0f} sites for {:.0f} "
-                                 "balls); lower the filling or charge.placement_gap",
+                                 "balls); lower the filling or charge.placement_gap, or place the "
+                                 "balls in close-packed layers (charge.placement = \"layers\" or "
+                                 "\"auto\")",
                                  z.lattice_sites, n));
+  // No placement holds more than the densest packing of spheres in the free cylinder.
+  const double r_free =
+      s.mill_radius_m() - (s.drum.lifters.count > 0 ? s.drum.lifters.height_m : 0.0);
+  const double free_m3 = kPi * r_free * r_free * s.drum.length_m;
+  const double solid_m3 = charge_solid_volume_m3(s);
+  if (solid_m3 > kDensestPacking * free_m3)
+    throw InputError(
+        count_key(c), count_value,
+        fmt::format("a charge that can fit the mill, but its balls ({:.4g} m³) fill more than the "
+                    "{:.4g} m³ that the densest packing of spheres (π/√18 = 0.7405) holds in the "
+                    "{:.4g} m³ inside the lifters",
+                    solid_m3, kDensestPacking * free_m3, free_m3));
 }
 
 double stable_dt_fraction(const dem::PairLaw& law) {

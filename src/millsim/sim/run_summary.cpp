@@ -31,6 +31,10 @@ void Simulation::summarise_build(nlohmann::json& j) const {
   j["balls"] = info_.balls;
   j["ball_mass_kg"] = info_.ball_mass_kg;
   j["filling_fraction"] = info_.filling_fraction;
+  if (!info_.placement.empty()) {
+    j["charge_placement"] = info_.placement;
+    j["charge_placement_wall_s"] = info_.placement_wall_s;
+  }
   j["speed_rpm"] = s.drive.speed_rpm;
   j["critical_speed_rpm"] = s.drive.critical_speed_rpm;
   j["fraction_of_critical"] = s.drive.speed_rpm / s.drive.critical_speed_rpm;

@@ -5,6 +5,7 @@
 #include "millsim/core/constants.hpp"
 #include "millsim/core/error.hpp"
 #include "millsim/sim/analysis_settings.hpp"
+#include "millsim/sim/charge_sizes.hpp"
 #include "millsim/sim/limits.hpp"
 
 namespace millsim::sim {
@@ -225,52 +226,83 @@ void read_systems(const config::Config& c, Scenario& s) {
   s.liner_material = material(c, "mill.material");
 }
 
+// charge.sizes_m with counts or mass_fractions, one per size.
+void read_charge_list(const config::Config& c, ChargeSpec& ch) {
+  const bool by_mass = c.has_value("charge.mass_fractions");
+  if (!c.has_value("charge.sizes_m") || (c.has_value("charge.counts") == by_mass))
+    throw InputError("charge.sizes_m",
+                     c.has_value("charge.sizes_m") ? c.text_of("charge.sizes_m") : "(not set)",
+                     "sizes_m and either counts or mass_fractions: size_distribution = \"list\" "
+                     "needs them");
+  ch.sizes_m = c.reals("charge.sizes_m");
+  const char* key = by_mass ? "charge.mass_fractions" : "charge.counts";
+  const std::size_t given =
+      by_mass ? c.reals("charge.mass_fractions").size() : c.integers("charge.counts").size();
+  if (ch.sizes_m.empty() || ch.sizes_m.size() != given)
+    throw InputError(key, c.text_of(key),
+                     fmt::format("one value per size ({} sizes given)", ch.sizes_m.size()));
+  if (by_mass) {
+    ch.mass_fractions = c.reals("charge.mass_fractions");
+    double sum = 0.0;
+    for (double w : ch.mass_fractions) sum += w;
+    // The shares as a user writes them, to a part in a thousand (e.g. thirds as 0.333).
+    if (std::abs(sum - 1.0) > 1e-3)
+      throw InputError(key, c.text_of(key),
+                       fmt::format("shares summing to 1 (they sum to {})", num(sum)));
+    return;
+  }
+  ch.counts = c.integers("charge.counts");
+  long long total = 0;
+  for (long long n : ch.counts) total += n;
+  if (total < 1) throw InputError(key, c.text_of(key), "at least one ball");
+}
+
 // [charge]; returns the mean ball diameter (m).
 double read_charge(const config::Config& c, Scenario& s) {
   auto& ch = s.charge;
   const auto& l = s.drum.lifters;
   const double radius = 0.5 * s.drum.inner_diameter_m;
   const std::string dist = c.string("charge.size_distribution");
-  ch.distribution = dist == "uniform" ? SizeDistribution::uniform
-                    : dist == "list"  ? SizeDistribution::list
-                                      : SizeDistribution::mono;
+  ch.distribution = dist == "uniform"            ? SizeDistribution::uniform
+                    : dist == "list"             ? SizeDistribution::list
+                    : dist == "gaudin_schuhmann" ? SizeDistribution::gaudin_schuhmann
+                    : dist == "rosin_rammler"    ? SizeDistribution::rosin_rammler
+                                                 : SizeDistribution::mono;
   ch.filling_fraction = c.real("charge.filling_fraction");
   ch.bed_porosity = c.real("charge.bed_porosity");
   ch.diameter_m = c.real("charge.diameter_m");
+  ch.size_exponent = c.real("charge.size_exponent");
+  const std::string placement = c.string("charge.placement");
+  ch.placement = placement == "lattice"  ? Placement::lattice
+                 : placement == "layers" ? Placement::layers
+                                         : Placement::automatic;
   ch.placement_gap = c.real("charge.placement_gap");
   ch.max_balls = c.integer("charge.max_balls");
-  double d_mean = ch.diameter_m, d_max = ch.diameter_m;
-  if (ch.distribution == SizeDistribution::uniform) {
+  double d_max = ch.diameter_m;
+  const bool ranged = ch.distribution == SizeDistribution::uniform ||
+                      ch.distribution == SizeDistribution::gaudin_schuhmann ||
+                      ch.distribution == SizeDistribution::rosin_rammler;
+  if (ranged) {
     for (const char* k : {"charge.diameter_min_m", "charge.diameter_max_m"})
       if (!c.has_value(k))
-        throw InputError(k, "(not set)", "a diameter: size_distribution = \"uniform\" needs it");
+        throw InputError(k, "(not set)",
+                         fmt::format("a diameter: size_distribution = \"{}\" needs it", dist));
     ch.diameter_min_m = c.real("charge.diameter_min_m");
     ch.diameter_max_m = c.real("charge.diameter_max_m");
     if (ch.diameter_max_m < ch.diameter_min_m)
       throw InputError("charge.diameter_max_m", num(ch.diameter_max_m),
                        "at least charge.diameter_min_m = " + num(ch.diameter_min_m));
-    d_mean = 0.5 * (ch.diameter_min_m + ch.diameter_max_m);
     d_max = ch.diameter_max_m;
-  } else if (ch.distribution == SizeDistribution::list) {
-    if (!c.has_value("charge.sizes_m") || !c.has_value("charge.counts"))
-      throw InputError("charge.sizes_m", "(not set)",
-                       "sizes_m and counts: size_distribution = \"list\" needs both");
-    ch.sizes_m = c.reals("charge.sizes_m");
-    ch.counts = c.integers("charge.counts");
-    if (ch.sizes_m.empty() || ch.sizes_m.size() != ch.counts.size())
-      throw InputError("charge.counts", c.text_of("charge.counts"),
-                       fmt::format("one count per size ({} sizes given)", ch.sizes_m.size()));
-    double total = 0, sum_d = 0;
-    d_max = 0;
-    for (std::size_t i = 0; i < ch.sizes_m.size(); ++i) {
-      total += static_cast<double>(ch.counts[i]);
-      sum_d += static_cast<double>(ch.counts[i]) * ch.sizes_m[i];
-      d_max = std::max(d_max, ch.sizes_m[i]);
-    }
-    if (total < 1)
-      throw InputError("charge.counts", c.text_of("charge.counts"), "at least one ball");
-    d_mean = sum_d / total;
   }
+  if (ch.distribution == SizeDistribution::rosin_rammler) {
+    if (!c.has_value("charge.rosin_rammler_size_m"))
+      throw InputError("charge.rosin_rammler_size_m", "(not set)",
+                       "a size: size_distribution = \"rosin_rammler\" needs it");
+    ch.rosin_rammler_size_m = c.real("charge.rosin_rammler_size_m");
+  }
+  if (ch.distribution == SizeDistribution::list) read_charge_list(c, ch);
+  if (ch.distribution == SizeDistribution::list)
+    d_max = *std::max_element(ch.sizes_m.begin(), ch.sizes_m.end());
   const double free_radius = radius - (l.count > 0 ? l.height_m : 0.0);
   if (d_max >= free_radius)
     throw InputError("charge.diameter_m", num(d_max),
@@ -280,7 +312,7 @@ double read_charge(const config::Config& c, Scenario& s) {
   if (d_max >= s.drum.length_m)
     throw InputError("charge.diameter_m", num(d_max), "a ball diameter smaller than mill.length_m");
 
-  return d_mean;
+  return mean_diameter_m(s);
 }
 
 // [drive], with the critical speed on the basis chosen.

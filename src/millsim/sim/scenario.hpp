@@ -18,7 +18,13 @@
 
 namespace millsim::sim {
 
-enum class SizeDistribution { mono, uniform, list };
+// mono, uniform by number, an explicit list, and the two by-mass forms of a make-up charge.
+enum class SizeDistribution { mono, uniform, list, gaudin_schuhmann, rosin_rammler };
+
+// How the balls are first placed (sim/charge.hpp): a cubic lattice spaced by the largest ball,
+// close-packed layers sorted by size, or the lattice where it holds the charge and layers where
+// not.
+enum class Placement { automatic, lattice, layers };
 
 struct ChargeSpec {
   SizeDistribution distribution = SizeDistribution::mono;
@@ -27,7 +33,11 @@ struct ChargeSpec {
   double diameter_m = 0.02;
   double diameter_min_m = 0.0, diameter_max_m = 0.0;
   std::vector<double> sizes_m;
-  std::vector<long long> counts;
+  std::vector<long long> counts;       // a list by count, or
+  std::vector<double> mass_fractions;  // a list by mass share of the filling (sum 1)
+  double size_exponent = 3.84;         // Gaudin–Schuhmann modulus or Rosin–Rammler spread
+  double rosin_rammler_size_m = 0.0;   // Rosin–Rammler size at 63.2 % passing by mass
+  Placement placement = Placement::automatic;
   double placement_gap = 0.05;
   long long max_balls = 2'000'000;
 };

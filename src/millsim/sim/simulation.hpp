@@ -29,6 +29,8 @@ struct BuildInfo {
   double ball_mass_kg = 0.0;
   double diameter_min_m = 0.0, diameter_max_m = 0.0, diameter_mean_m = 0.0;
   double filling_fraction = 0.0;  // realised: N V_ball / ((1 − φ) V_drum)
+  std::string placement;          // "lattice" or "layers" (sim/charge.hpp)
+  double placement_wall_s = 0.0;  // wall-clock time the placement took
   double critical_speed_rpm = 0.0;
   double speed_rpm = 0.0;
   double contact_time_s = 0.0;  // shortest Hertz contact time at the reference speed

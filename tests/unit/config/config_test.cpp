@@ -100,7 +100,7 @@ TEST(Scenario, InconsistentCombinationsAreErrors) {
   expect_input_error("[charge]\nsize_distribution = \"uniform\"\n", {"charge.diameter_min_m"});
   expect_input_error(
       "[charge]\nsize_distribution = \"list\"\nsizes_m = [0.02, 0.03]\ncounts = [10]\n",
-      {"charge.counts", "one count per size"});
+      {"charge.counts", "one value per size"});
   expect_input_error("[contact]\nlinear_stiffness_N_m = 1e6\n", {"contact.linear_stiffness_N_m"});
   expect_input_error("[charge]\ndiameter_m = 0.5\n", {"charge.diameter_m", "0.5"});
 }

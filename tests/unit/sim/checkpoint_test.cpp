@@ -61,7 +61,9 @@ nlohmann::json run(Simulation& sim, const fs::path& dir) {
 
 // The summary without what measures the machine rather than the physics.
 nlohmann::json physics(nlohmann::json j) {
-  for (const char* k : {"wall_time_s", "ball_steps_per_s", "threads", "restarts"}) j.erase(k);
+  for (const char* k :
+       {"wall_time_s", "ball_steps_per_s", "threads", "restarts", "charge_placement_wall_s"})
+    j.erase(k);
   return j;
 }
 

@@ -106,8 +106,14 @@ TEST(Limits, BallsTooSmallForTheContactGridsAreRefused) {
 }
 
 TEST(Limits, ChargeThatDoesNotFitTheLatticeIsRefusedBeforePlacement) {
-  expect_scenario_refused({"charge.filling_fraction=0.6", "charge.bed_porosity=0.2"},
-                          "charge.filling_fraction", {"fits the initial lattice", "3645 balls"});
+  // The lattice, asked for, is checked before anything is built ...
+  expect_scenario_refused(
+      {"charge.filling_fraction=0.6", "charge.bed_porosity=0.2", "charge.placement=lattice"},
+      "charge.filling_fraction", {"fits the initial lattice", "3645 balls"});
+  // ... and so is a charge beyond the densest packing of spheres, whatever the placement.
+  expect_scenario_refused({"charge.filling_fraction=0.6", "charge.bed_porosity=0.2",
+                           "mill.lifters.height_m=0.03", "mill.lifters.width_m=0.03"},
+                          "charge.filling_fraction", {"densest packing", "0.7405"});
 }
 
 TEST(Limits, StableFractionIsBelowTheUndampedLimit) {

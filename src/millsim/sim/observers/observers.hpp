@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "millsim/analysis/bed_packing.hpp"
 #include "millsim/analysis/charge_shape.hpp"
 #include "millsim/analysis/energy_balance.hpp"
 #include "millsim/analysis/impact_histogram.hpp"
@@ -60,6 +61,24 @@ class TorqueRecord final : public Observer {
   std::uint64_t written_samples_ = 0;  // torque samples already in torque.csv
   io::FileMark samples_mark_, full_mark_;
   std::unique_ptr<io::CsvWriter> samples_csv_, full_csv_;
+};
+
+// The settled bed before the mill starts (analysis/bed_packing.hpp): its measured porosity and
+// filling, once, at drive.start_time_s; nothing when the mill starts at once.
+class BedRecord final : public Observer {
+ public:
+  explicit BedRecord(const RunParts& parts) : p_(parts) {}
+  const char* name() const override { return "bed"; }
+  void observe(double t_s, double angle_rad, bool outer_stepped) override;
+  void save(io::ArchiveWriter& a) const override;
+  void load(io::ArchiveReader& a) override;
+  void summarise(nlohmann::json& j) const override;
+
+ private:
+  const RunParts& p_;
+  bool measured_ = false;
+  analysis::BedPacking bed_;
+  double measured_at_s_ = 0.0;
 };
 
 // energy.csv and the balance errors (analysis/energy_balance.hpp).
