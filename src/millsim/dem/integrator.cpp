@@ -230,6 +230,7 @@ void DemSystem::step(double wall_angle_rad, double wall_omega_rad_s) {
 void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
   const double dt = settings_.dt_s;
   const double half = 0.5 * dt;
+  const double period = settings_.period_z_m;
   // Velocity Verlet: first half kick and drift, with each block's largest move since the list
   // was built.
   ensure_split(/*renew=*/false);
@@ -242,7 +243,11 @@ void DemSystem::begin_step(double wall_angle_rad, double wall_omega_rad_s) {
       balls_.velocity_m_s[b] += half / balls_.mass_kg[b] * balls_.force_N[b];
       balls_.omega_rad_s[b] += half / balls_.inertia_kg_m2[b] * balls_.torque_Nm[b];
       balls_.position_m[b] += dt * balls_.velocity_m_s[b];
-      const double d2 = (balls_.position_m[b] - position_at_build_[b]).squaredNorm();
+      if (period > 0.0) {  // back into [0, period) across the seam
+        double& z = balls_.position_m[b].z();
+        z -= period * std::floor(z / period);
+      }
+      const double d2 = separation(balls_.position_m[b], position_at_build_[b]).squaredNorm();
       if (!(d2 <= max_disp2)) max_disp2 = d2;
       finite = finite && std::isfinite(d2);
     }

@@ -40,7 +40,7 @@ void DemSystem::rebuild_neighbours() {
       if (gid_[j] <= gi) return;
       if (ghost_i && owned_[j] == 0) return;  // two ghosts: their owners evaluate the pair
       const double reach = ri + balls_.radius_m[j] + skin;
-      if ((balls_.position_m[j] - xi).squaredNorm() < reach * reach) on_partner(j);
+      if (separation(balls_.position_m[j], xi).squaredNorm() < reach * reach) on_partner(j);
     });
   };
   parallel_for(n, [&](std::size_t i) {

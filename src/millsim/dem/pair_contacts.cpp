@@ -17,7 +17,7 @@ void DemSystem::pair_forces(std::size_t i) {
     const double ri = balls_.radius_m[i];
     for (Index k = start_[i]; k < start_[i + 1]; ++k) {
       const Index j = partner_[k];
-      const Vec3 d = xi - balls_.position_m[j];
+      const Vec3 d = separation(xi, balls_.position_m[j]);
       const double rj = balls_.radius_m[j];
       const double dist2 = d.squaredNorm();
       const double rsum = ri + rj;

@@ -16,6 +16,9 @@ struct DemSettings {
   double skin_m = 0.0;                         // Verlet skin; 0 picks 10 % of the largest radius
   Vec3 domain_lower_m = Vec3::Constant(-1.0);  // balls leaving this box stop the run
   Vec3 domain_upper_m = Vec3::Constant(1.0);
+  // > 0: periodic along z with this period, the domain's z extent [0, period): centres wrap into
+  // it and pairs meet by their nearest images (one rank only).
+  double period_z_m = 0.0;
   // Contacts of one ball with wall triangles whose normals differ by less than this are one
   // contact (a faceted smooth wall); larger differences are real corners with two contacts.
   double wall_merge_angle_deg = 10.0;

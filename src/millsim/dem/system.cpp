@@ -55,7 +55,8 @@ DemSystem::DemSystem(Balls balls, PairLaw ball_ball, PairLaw ball_wall,
   if (settings_.skin_m <= 0.0) settings_.skin_m = kSkinFractionOfRadius * max_radius_m_;
   wall_merge_cos_ = std::cos(settings_.wall_merge_angle_deg * kRadPerDeg);
   const double cell = std::max(2.0 * max_radius_m_ + settings_.skin_m, 1e-9);
-  grid_ = spatial::CellGrid(settings_.domain_lower_m, settings_.domain_upper_m, cell);
+  grid_ = spatial::CellGrid(settings_.domain_lower_m, settings_.domain_upper_m, cell,
+                            settings_.period_z_m > 0.0);
 
   // The exact surfaces' triangles stay out of the grid: an empty mesh keeps the others' indices.
   std::vector<std::uint8_t> exact(walls_.size(), 0);

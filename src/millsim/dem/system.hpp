@@ -7,6 +7,8 @@
 // spatial_order.cpp (the storage order of the balls) and distribute.cpp (ranks).
 #pragma once
 
+#include <cmath>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -124,6 +126,13 @@ class DemSystem {
   long long neighbour_rebuilds() const { return rebuilds_; }
 
  private:
+  // The separation a − b, by the nearest periodic image along z on a periodic slice.
+  Vec3 separation(const Vec3& a, const Vec3& b) const {
+    Vec3 d = a - b;
+    if (settings_.period_z_m > 0.0)
+      d.z() -= settings_.period_z_m * std::round(d.z() / settings_.period_z_m);
+    return d;
+  }
   void rebuild_neighbours();
   // One rank: holds the balls in the grid's cell order (spatial_order.cpp). by_number(q) is the
   // index of the ball of global number q.

@@ -223,8 +223,8 @@ void build_end_wall(MeshBuilder& builder, double radius_m, double z_m, int facet
 // One lifter bar with its exposed faces divided into triangles no wider than facet_m across the
 // section and ten times that along the drum: section corners c (tangential offset u, distance v
 // in from the shell, round the section from base left to base right), end caps fanned from the
-// section's centroid.
-void build_fine_bar(MeshBuilder& builder, const LifterSpec& lifter, double radius_m,
+// section's centroid (none on a periodic slice).
+void build_fine_bar(MeshBuilder& builder, const LifterSpec& lifter, double radius_m, bool caps,
                     double length_m, const Vec3& e_r, const Vec3& e_t, const double (&u)[4],
                     const double (&v)[4]) {
   const Vec3 e_z = Vec3::UnitZ();
@@ -263,6 +263,7 @@ void build_fine_bar(MeshBuilder& builder, const LifterSpec& lifter, double radiu
     cv += 0.25 * v[c];
   }
   for (int j : {0, nz}) {
+    if (!caps) break;
     const double z_m = length_m * j / nz;
     const Index centre = builder.add_node((radius_m - cv) * e_r + cu * e_t + z_m * e_z);
     const std::size_t n = section.size();
@@ -272,7 +273,7 @@ void build_fine_bar(MeshBuilder& builder, const LifterSpec& lifter, double radiu
 }
 
 void build_lifters(TriangleMesh& lifters, const LifterSpec& lifter, double radius_m,
-                   double length_m) {
+                   double length_m, bool caps) {
   lifters.name = "lifters";
   if (lifter.count == 0) return;
   MeshBuilder builder(lifters);
@@ -288,7 +289,7 @@ void build_lifters(TriangleMesh& lifters, const LifterSpec& lifter, double radiu
     const double u[4] = {-half_base_m, -half_top_m, half_top_m, half_base_m};
     const double v[4] = {0.0, lifter.height_m, lifter.height_m, 0.0};
     if (lifter.facet_size_m > 0.0) {
-      build_fine_bar(builder, lifter, radius_m, length_m, e_r, e_t, u, v);
+      build_fine_bar(builder, lifter, radius_m, caps, length_m, e_r, e_t, u, v);
       continue;
     }
     Index node[2][4];
@@ -303,6 +304,7 @@ void build_lifters(TriangleMesh& lifters, const LifterSpec& lifter, double radiu
     builder.add_quad(node[0][0], node[0][1], node[1][1], node[1][0], -e_t);  // trailing side
     builder.add_quad(node[0][1], node[0][2], node[1][2], node[1][1], -e_r);  // top, facing the axis
     builder.add_quad(node[0][2], node[0][3], node[1][3], node[1][2], e_t);   // leading side
+    if (!caps) continue;
     builder.add_quad(node[0][0], node[0][1], node[0][2], node[0][3], -e_z);  // cap at z = 0
     builder.add_quad(node[1][0], node[1][1], node[1][2], node[1][3], e_z);   // cap at z = L
   }
@@ -333,9 +335,9 @@ MillMeshes build_drum(const DrumSpec& spec) {
 
   MillMeshes meshes;
   build_shell(meshes.shell, radius_m, spec.length_m, facet_count);
-  build_lifters(meshes.lifters, spec.lifters, radius_m, spec.length_m);
+  build_lifters(meshes.lifters, spec.lifters, radius_m, spec.length_m, !spec.periodic);
   meshes.end_walls.name = "end_walls";
-  if (spec.end_walls) {
+  if (spec.end_walls && !spec.periodic) {
     MeshBuilder builder(meshes.end_walls);
     build_end_wall(builder, radius_m, 0.0, facet_count, Vec3::UnitZ());
     build_end_wall(builder, radius_m, spec.length_m, facet_count, -Vec3::UnitZ());

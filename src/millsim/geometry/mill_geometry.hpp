@@ -32,6 +32,9 @@ struct DrumSpec {
   double inner_diameter_m = 0.0;  // inside the liner, i.e. where the balls touch
   double length_m = 0.0;
   bool end_walls = true;
+  // A periodic slice along the axis: no end walls, and the lifter bars open at z = 0 and z = L
+  // (a ball across the seam meets the bar's faces, not a cap).
+  bool periodic = false;
   double max_facet_angle_deg = 1.0;  // largest angle subtended by one shell facet
   LifterSpec lifters;
 };

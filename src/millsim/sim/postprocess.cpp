@@ -74,7 +74,7 @@ nlohmann::json postprocess_run(const std::filesystem::path& run_dir,
   nlohmann::json summary = fs::exists(run_dir / "summary.json")
                                ? io::read_json(run_dir / "summary.json")
                                : nlohmann::json::object();
-  put_torque_result(summary, r);
+  put_torque_result(summary, r, cfg.real("mill.length_m"));
   summary["postprocessed"] = {
       {"sample_rate_hz", settings.sample_rate_hz},
       {"angle_bins", settings.angle_bins},

@@ -10,8 +10,12 @@
 
 namespace millsim::sim {
 
-inline void put_torque_result(nlohmann::json& summary, const analysis::TorqueResult& r) {
+// length_m: the mill's (or the periodic slice's) length, for the figures per metre of mill.
+inline void put_torque_result(nlohmann::json& summary, const analysis::TorqueResult& r,
+                              double length_m) {
   summary["torque_mean_Nm"] = r.mean_torque_Nm;
+  summary["torque_per_length_Nm_per_m"] = r.mean_torque_Nm / length_m;
+  summary["power_net_per_length_W_per_m"] = r.power_W / length_m;
   summary["torque_std_Nm"] = r.torque_std_Nm;
   summary["power_net_W"] = r.power_W;
   summary["torque_valid"] = r.valid;

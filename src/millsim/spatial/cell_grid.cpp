@@ -11,7 +11,8 @@ namespace {
 constexpr long kMaxCells = 50'000'000;  // refuse grids that would not fit in memory
 }
 
-CellGrid::CellGrid(const Vec3& lower_m, const Vec3& upper_m, double min_cell_m) : lower_(lower_m) {
+CellGrid::CellGrid(const Vec3& lower_m, const Vec3& upper_m, double min_cell_m, bool periodic_z)
+    : lower_(lower_m), periodic_z_(periodic_z) {
   if (!(min_cell_m > 0.0)) throw Error("cell grid: cell size must be positive");
   long total = 1;
   for (int d = 0; d < 3; ++d) {
@@ -21,6 +22,10 @@ CellGrid::CellGrid(const Vec3& lower_m, const Vec3& upper_m, double min_cell_m) 
     cell_size_[d] = extent / dims_[d];
     total *= dims_[d];
   }
+  // Fewer would visit a cell twice from its neighbours and list its pairs twice.
+  if (periodic_z && dims_[2] < 3)
+    throw Error("cell grid: a periodic length of at least 3 cells is needed, " +
+                std::to_string(3.0 * min_cell_m) + " m");
   if (total > kMaxCells)
     throw Error("cell grid: " + std::to_string(total) +
                 " cells needed; the particles are too small for the domain");

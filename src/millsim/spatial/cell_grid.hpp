@@ -9,8 +9,9 @@ namespace millsim::spatial {
 
 class CellGrid {
  public:
-  // The box [lower, upper] is divided into cells of edge at least min_cell_m.
-  CellGrid(const Vec3& lower_m, const Vec3& upper_m, double min_cell_m);
+  // The box [lower, upper] is divided into cells of edge at least min_cell_m. periodic_z: the
+  // cells wrap along z (the box's z extent is the period; at least 3 cells along it).
+  CellGrid(const Vec3& lower_m, const Vec3& upper_m, double min_cell_m, bool periodic_z = false);
 
   // Bins the points; returns the index of the first point found outside the box, or -1.
   Index build(const std::vector<Vec3>& points_m);
@@ -28,7 +29,8 @@ class CellGrid {
   template <class F>
   void for_each_near(const std::array<int, 3>& cell, const F& f) const {
     for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cell[2] + dz;
+      int z = cell[2] + dz;
+      if (periodic_z_) z = (z + dims_[2]) % dims_[2];
       if (z < 0 || z >= dims_[2]) continue;
       for (int dy = -1; dy <= 1; ++dy) {
         const int y = cell[1] + dy;
@@ -46,6 +48,7 @@ class CellGrid {
  private:
   Vec3 lower_;
   Vec3 cell_size_;
+  bool periodic_z_ = false;
   std::array<int, 3> dims_{};
   std::vector<Index> cell_start_;
   std::vector<Index> sorted_;

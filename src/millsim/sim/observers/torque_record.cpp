@@ -51,7 +51,7 @@ void TorqueRecord::load(io::ArchiveReader& a) {
 }
 
 void TorqueRecord::summarise(nlohmann::json& j) const {
-  put_torque_result(j, meter_.result());
+  put_torque_result(j, meter_.result(), p_.scenario.drum.length_m);
 }
 
 }  // namespace millsim::sim
