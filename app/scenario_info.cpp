@@ -162,12 +162,15 @@ void print_info(const sim::Simulation& sim, int ranks) {
   const auto& s = sim.scenario();
   const int threads = s.threads > 0 ? s.threads : millsim::thread_count();
   fmt::print("scenario            {}\n", s.source.string());
-  fmt::print("mill                D = {:.4g} m, L = {:.4g} m, {} lifters, {} wall triangles\n",
-             s.drum.inner_diameter_m, s.drum.length_m,
+  fmt::print("mill                D = {:.4g} m, L = {:.4g} m{}, {} lifters, {} wall triangles\n",
+             s.drum.inner_diameter_m, s.drum.length_m, s.drum.periodic ? " (a periodic slice)" : "",
              s.liner_stl.empty() ? s.drum.lifters.count : 0, i.wall_triangles);
   if (sim.has_dem()) {
     fmt::print("charge              {} balls, {:.4g} kg, d = {:.4g}..{:.4g} m (mean {:.4g} m)\n",
                i.balls, i.ball_mass_kg, i.diameter_min_m, i.diameter_max_m, i.diameter_mean_m);
+    fmt::print("placement           {}\n", i.placement == "layers"
+                                               ? "close-packed layers, sorted by size"
+                                               : "cubic lattice, lowest sites first");
     fmt::print("filling             J = {:.4f} (bed porosity {:.2f})\n", i.filling_fraction,
                s.charge.bed_porosity);
   } else {
