@@ -20,30 +20,25 @@ void BedRecord::observe(double t_s, double /*angle_rad*/, bool /*outer_stepped*/
   measured_at_s_ = t_s;
 }
 
-namespace {
-// The same fields to a checkpoint and back (ArchiveWriter or ArchiveReader).
-template <class Archive, class Bed>
-void bed_fields(Archive& a, bool& measured, Bed& bed, double& measured_at_s) {
-  a.field("measured", measured);
-  a.field("valid", bed.valid);
-  a.field("surface_height_m", bed.surface_height_m);
-  a.field("porosity", bed.porosity);
-  a.field("core_valid", bed.core_valid);
-  a.field("core_porosity", bed.core_porosity);
-  a.field("filling_fraction", bed.filling_fraction);
-  a.field("measured_at_s", measured_at_s);
+// The same fields to a checkpoint and back (Self const for the writer).
+template <class Archive, class Self>
+void BedRecord::fields(Archive& a, Self& self) {
+  a.field("measured", self.measured_);
+  a.field("valid", self.bed_.valid);
+  a.field("surface_height_m", self.bed_.surface_height_m);
+  a.field("porosity", self.bed_.porosity);
+  a.field("core_valid", self.bed_.core_valid);
+  a.field("core_porosity", self.bed_.core_porosity);
+  a.field("filling_fraction", self.bed_.filling_fraction);
+  a.field("measured_at_s", self.measured_at_s_);
 }
-}  // namespace
 
 void BedRecord::save(io::ArchiveWriter& a) const {
-  bool measured = measured_;
-  analysis::BedPacking bed = bed_;
-  double at = measured_at_s_;
-  bed_fields(a, measured, bed, at);
+  fields(a, *this);
 }
 
 void BedRecord::load(io::ArchiveReader& a) {
-  bed_fields(a, measured_, bed_, measured_at_s_);
+  fields(a, *this);
 }
 
 void BedRecord::summarise(nlohmann::json& j) const {

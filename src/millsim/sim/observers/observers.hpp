@@ -75,6 +75,8 @@ class BedRecord final : public Observer {
   void summarise(nlohmann::json& j) const override;
 
  private:
+  template <class Archive, class Self>
+  static void fields(Archive& a, Self& self);
   const RunParts& p_;
   bool measured_ = false;
   analysis::BedPacking bed_;
