@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A periodic slice of the SALA mill from the command line: it runs with no end walls and open
 # lifters, keeps every ball inside [0, L) along the axis, and reports the torque per metre; what
-# does not wrap across the ends yet (pulp, FE lining), a conflict with mill.end_walls and a slice
-# too short for the neighbour grid are refused with exit code 2, naming the key.
+# does not wrap across the ends (FE lining, STL liner), a conflict with mill.end_walls and a slice
+# too short for the neighbour grid are refused with exit code 2, naming the key (the pulp on a
+# periodic slice: periodic_pulp.sh).
 set -u
 bin="$1"; src="$2"
 case_file="$src/cases/sala/dry.toml"
@@ -22,7 +23,8 @@ refused() {
 refused mill.end_walls "no end walls" --set mill.axial_boundary=periodic
 refused mill.length_m "at least 3.2" --set mill.axial_boundary=periodic --set mill.end_walls=false \
   --set mill.length_m=0.05
-refused mill.axial_boundary "the pulp" "${periodic[@]}" --set pulp.enabled=true
+printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >"$tmp/liner.stl"
+refused mill.axial_boundary "STL liner" "${periodic[@]}" --set "mill.liner_stl=\"$tmp/liner.stl\""
 refused mill.axial_boundary "FE lining" "${periodic[@]}" --set 'structure.model="fe"'
 
 # 0.15 s of a slice 4 ball diameters long, turning from 0.05 s: balls cross the seam.

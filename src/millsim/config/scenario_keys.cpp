@@ -118,11 +118,12 @@ void add_mill_keys(Schema& s) {
       boolean("mill.end_walls", "true", "Close the drum with flat end walls at z = 0 and z = L."));
   s.add(text("mill.axial_boundary", "\"end_walls\"", {"end_walls", "periodic"},
              "`end_walls`: the drum ends as mill.end_walls says; `periodic`: an axial slice of a "
-             "longer mill, mill.length_m long, whose balls leave at one end and enter at the "
-             "other (no end walls, the lifters open at the ends), as a slice away from the end "
-             "walls of an industrial mill. The torque is then also given per metre of mill "
-             "(docs/theory.md §8). Balls on rigid walls, on one rank, so far: the pulp, the FE "
-             "lining and an STL liner keep end walls."));
+             "longer mill, mill.length_m long, whose balls and pulp leave at one end and enter "
+             "at the other (no end walls, the lifters open at the ends), as a slice away from "
+             "the end walls of an industrial mill. The torque is then also given per metre of "
+             "mill (docs/theory.md §8). With the pulp the slice is a whole number of pulp.dp_m "
+             "and at least three of the pulp's neighbour cells. On the rigid parametric drum, on "
+             "one rank: the FE lining and an STL liner keep end walls."));
   s.add(real("mill.facet_angle_deg", "1.0", "deg", 0.1, 10.0,
              "Angle subtended by one facet of the triangulated shell (smaller is smoother)."));
   s.add(text("mill.wall_contact", "\"exact\"", {"exact", "facets"},

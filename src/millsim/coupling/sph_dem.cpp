@@ -120,9 +120,10 @@ SphDemCoupling::SphDemCoupling(const dem::Balls& balls, SphDemSettings settings,
 
 namespace {
 
-// For each point, whether it lies deeper than margin inside a ball (a cell grid over the balls).
+// For each point, whether it lies deeper than margin inside a ball or, on a periodic slice, one
+// of its images one period along z (a cell grid over the balls).
 std::vector<std::uint8_t> inside_flags(const std::vector<Vec3>& points_m, const dem::Balls& balls,
-                                       double max_radius_m, double margin_m) {
+                                       double max_radius_m, double margin_m, double period_z_m) {
   std::vector<std::uint8_t> inside(points_m.size(), 0);
   if (balls.size() == 0) return inside;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
@@ -135,13 +136,16 @@ std::vector<std::uint8_t> inside_flags(const std::vector<Vec3>& points_m, const 
   hi += Vec3::Constant(2.0 * r);
   spatial::CellGrid grid(lo, hi, 2.0 * r);
   grid.build(balls.position_m);
+  const int images = period_z_m > 0.0 ? 1 : 0;
   parallel_for(points_m.size(), [&](std::size_t i) {
-    const Vec3& p = points_m[i];
-    if (!grid.contains(p)) return;
-    grid.for_each_near(grid.cell_of(p), [&](Index b) {
-      const double R = balls.radius_m[b] - margin_m;
-      if (R > 0.0 && (p - balls.position_m[b]).squaredNorm() < R * R) inside[i] = 1;
-    });
+    for (int k = -images; k <= images; ++k) {
+      const Vec3 p = points_m[i] + Vec3(0.0, 0.0, k * period_z_m);
+      if (!grid.contains(p)) continue;
+      grid.for_each_near(grid.cell_of(p), [&](Index b) {
+        const double R = balls.radius_m[b] - margin_m;
+        if (R > 0.0 && (p - balls.position_m[b]).squaredNorm() < R * R) inside[i] = 1;
+      });
+    }
   });
   return inside;
 }
@@ -150,7 +154,8 @@ std::vector<std::uint8_t> inside_flags(const std::vector<Vec3>& points_m, const 
 
 std::vector<Vec3> SphDemCoupling::outside_balls(const std::vector<Vec3>& points_m,
                                                 const dem::Balls& balls) const {
-  const std::vector<std::uint8_t> inside = inside_flags(points_m, balls, max_radius_m_, 0.0);
+  const std::vector<std::uint8_t> inside =
+      inside_flags(points_m, balls, max_radius_m_, 0.0, settings_.period_z_m);
   std::vector<Vec3> out;
   out.reserve(points_m.size());
   for (std::size_t i = 0; i < points_m.size(); ++i)
@@ -160,7 +165,8 @@ std::vector<Vec3> SphDemCoupling::outside_balls(const std::vector<Vec3>& points_
 
 std::size_t SphDemCoupling::fluid_inside(const std::vector<Vec3>& points_m, const dem::Balls& balls,
                                          double margin_m) const {
-  const std::vector<std::uint8_t> inside = inside_flags(points_m, balls, max_radius_m_, margin_m);
+  const std::vector<std::uint8_t> inside =
+      inside_flags(points_m, balls, max_radius_m_, margin_m, settings_.period_z_m);
   return static_cast<std::size_t>(std::count(inside.begin(), inside.end(), 1));
 }
 

@@ -46,6 +46,7 @@ struct SphDemSettings {
   double dp_m = 0.0;            // SPH particle spacing
   double wall_depth_m = 0.0;    // boundary particles fill each ball to this depth (kernel support)
   int sphere_subdivisions = 2;  // of the icosahedron: 320 triangles per ball
+  double period_z_m = 0.0;      // > 0: a periodic slice along z; a ball also fills its images
 };
 
 // The fluid's load on one ball (force, and torque about its centre).

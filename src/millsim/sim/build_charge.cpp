@@ -192,11 +192,6 @@ void Simulation::build_dem() {
   settings.domain_upper_m = hi + Vec3::Constant(margin);
   if (s.drum.periodic) {
     // The slice is the period: the domain along z is exactly [0, L).
-    if (comm_->size() > 1)
-      throw InputError("mill.axial_boundary", "\"periodic\"",
-                       fmt::format("\"end_walls\" on {} ranks: a periodic slice runs on one "
-                                   "rank (use threads: run.threads)",
-                                   comm_->size()));
     settings.period_z_m = s.drum.length_m;
     settings.domain_lower_m.z() = 0.0;
     settings.domain_upper_m.z() = s.drum.length_m;

@@ -32,9 +32,11 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
     std::string key = e.key() == "max_facet_angle_deg" ? "facet_angle_deg" : e.key();
     throw InputError("mill." + key, e.value(), e.expected());
   }
-  if (m.end_walls.triangles.empty())
+  periodic_ = spec.periodic;
+  if (m.end_walls.triangles.empty() && !periodic_)
     throw InputError("mill.end_walls", "false",
-                     "true with pulp.enabled = true: the pulp needs a closed drum");
+                     "true with pulp.enabled = true: the pulp needs a closed drum or a periodic "
+                     "slice (mill.axial_boundary = \"periodic\")");
   m.shell.name = "shell";
   m.end_walls.name = "end_walls";
   if (!structure) {
@@ -44,7 +46,7 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
       body_.push_back(m.lifters);
     }
   }
-  body_.push_back(m.end_walls);
+  if (!periodic_) body_.push_back(m.end_walls);
   for (const auto& b : body_) {
     geometry::Surface surf;
     surf.name = b.name;
@@ -76,6 +78,27 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
   ls.dimension = 3;
   ls.wall_depth_m = st.support_m();
   ls.seed_m = Vec3(0.0, 0.0, 0.5 * length_m_);
+  if (periodic_) {
+    // The slice is the lattice's period along z: a whole number of spacings.
+    const double cells = length_m_ / dp;
+    const long long whole = std::llround(cells);
+    if (whole < 1 || std::abs(cells - static_cast<double>(whole)) > 1e-6 * cells)
+      throw InputError(
+          "mill.length_m", fmt::format("{}", length_m_),
+          fmt::format("a whole number of pulp spacings (pulp.dp_m = {} m) on a periodic slice, "
+                      "e.g. {:.6g} m or {:.6g} m",
+                      dp, std::max(1.0, std::floor(cells)) * dp, std::ceil(cells) * dp));
+    // The neighbour cells (a support and its skin) must be at least three along the period.
+    const double cell = st.support_m() * (1.0 + st.skin_fraction);
+    if (length_m_ < 3.0 * cell)
+      throw InputError("mill.length_m", fmt::format("{}", length_m_),
+                       fmt::format("at least three pulp neighbour cells, {:.4g} m, on a periodic "
+                                   "slice at pulp.dp_m = {} m (e.g. {:.6g} m)",
+                                   3.0 * cell, dp, std::ceil(3.0 * cell / dp - 1e-9) * dp));
+    ls.periodic = {false, false, true};
+    ls.lower_m = Vec3(1.0, 1.0, 0.0);  // x, y: the walls' extent
+    ls.upper_m = Vec3(-1.0, -1.0, length_m_);
+  }
   if (structure) {
     // The FE lining and lifters: the pulp's copy of the structure's contact surface comes first.
     structure_ = std::make_unique<coupling::SphFemCoupling>(*structure, 0.0, 0.0, 0);
@@ -92,6 +115,7 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
     coupling::SphDemSettings cs;
     cs.dp_m = dp;
     cs.wall_depth_m = st.support_m();
+    cs.period_z_m = periodic_ ? length_m_ : 0.0;
     balls_ =
         std::make_unique<coupling::SphDemCoupling>(*balls, cs, static_cast<Index>(ptrs.size()));
     lattice.fluid_points_m = balls_->outside_balls(lattice.fluid_points_m, *balls);
@@ -130,6 +154,11 @@ PulpModel::PulpModel(const Scenario& s, double omega_rad_s, const dem::Balls* ba
   const double margin = ls.wall_depth_m + 2.0 * dp;
   st.domain_lower_m = Vec3(-radius_m_ - margin, -radius_m_ - margin, -margin);
   st.domain_upper_m = Vec3(radius_m_ + margin, radius_m_ + margin, length_m_ + margin);
+  if (periodic_) {
+    st.periodic = {false, false, true};
+    st.domain_lower_m.z() = 0.0;
+    st.domain_upper_m.z() = length_m_;
+  }
   sph_ = std::make_unique<sph::SphSystem>(
       sph::fluid_at_rest(points, lattice.cell_volume, st.eos, st.gravity_m_s2, dp),
       std::move(lattice.walls), ptrs, st);
@@ -234,7 +263,8 @@ std::vector<double> PulpModel::probe_pressures_Pa(double angle_rad) const {
 
 bool PulpModel::is_leaked(const Vec3& x) const {
   const double limit = 0.5 * sph_->settings().dp_m;
-  return std::hypot(x[0], x[1]) > radius_m_ + limit || x[2] < -limit || x[2] > length_m_ + limit;
+  const bool past_ends = !periodic_ && (x[2] < -limit || x[2] > length_m_ + limit);
+  return std::hypot(x[0], x[1]) > radius_m_ + limit || past_ends;
 }
 
 std::size_t PulpModel::leaked() const {
@@ -292,8 +322,9 @@ double PulpModel::deepest_behind_wall_m() const {
   double deepest = -std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < sph_->fluid().size(); ++a) {
     const Vec3& x = sph_->fluid().position_m[a];
-    if (sph_->is_owned(a))
-      deepest = std::max({deepest, std::hypot(x[0], x[1]) - radius_m_, -x[2], x[2] - length_m_});
+    if (!sph_->is_owned(a)) continue;
+    deepest = std::max(deepest, std::hypot(x[0], x[1]) - radius_m_);
+    if (!periodic_) deepest = std::max({deepest, -x[2], x[2] - length_m_});
   }
   return sph_->distributed() ? sph_->comm()->max(deepest) : deepest;
 }

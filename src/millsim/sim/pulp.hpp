@@ -90,6 +90,7 @@ class PulpModel {
   std::unique_ptr<sph::SphSystem> sph_;
   std::vector<PulpProbe> probes_;
   double radius_m_ = 0.0, length_m_ = 0.0;
+  bool periodic_ = false;  // a periodic slice along z: no end walls, the pulp wraps
   double dt_s_ = 0.0, v_expected_m_s_ = 0.0, free_volume_m3_ = 0.0;
 };
 

@@ -224,16 +224,15 @@ void read_systems(const config::Config& c, Scenario& s) {
                      "true with pulp.enabled = true and structure.model = \"fe\": the pulp on "
                      "the FE lining runs in the wet mill, with the charge (the pulp alone runs in "
                      "the rigid mill)");
-  // What does not wrap across the periodic ends yet: the pulp's particles and its wall layers,
-  // the FE lining's mesh, and an STL liner (which may close its ends).
-  const char* no_wrap = s.pulp.enabled         ? "the pulp (pulp.enabled = true)"
-                        : s.structure.fe       ? "the FE lining (structure.model = \"fe\")"
+  // What does not wrap across the periodic ends: the FE lining's mesh, and an STL liner (which
+  // may close its ends).
+  const char* no_wrap = s.structure.fe         ? "the FE lining (structure.model = \"fe\")"
                         : !s.liner_stl.empty() ? "an STL liner (mill.liner_stl)"
                                                : nullptr;
   if (s.drum.periodic && no_wrap)
     throw InputError("mill.axial_boundary", "\"periodic\"",
-                     fmt::format("\"end_walls\" with {}: only the balls on the rigid parametric "
-                                 "drum wrap across periodic ends",
+                     fmt::format("\"end_walls\" with {}: the balls and the pulp on the rigid "
+                                 "parametric drum wrap across periodic ends",
                                  no_wrap));
   if (s.pulp.enabled && !s.liner_stl.empty())
     throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
@@ -328,7 +327,8 @@ double read_charge(const config::Config& c, Scenario& s) {
                                  num(free_radius)));
   if (d_max >= s.drum.length_m)
     throw InputError("charge.diameter_m", num(d_max), "a ball diameter smaller than mill.length_m");
-  // The neighbour grid's cells (2.1 radii) must be at least three along a periodic slice (3.15 balls).
+  // The neighbour grid's cells (2.1 radii) must be at least three along a periodic slice (3.15
+  // balls).
   if (s.drum.periodic && s.drum.length_m < 3.2 * d_max)
     throw InputError("mill.length_m", num(s.drum.length_m),
                      fmt::format("at least 3.2 × the largest ball, {} m, for a periodic slice",

@@ -81,14 +81,16 @@ Box lattice_box(const std::vector<const geometry::Surface*>& surfaces, const Lat
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-  if (spec.lower_m[0] <= spec.upper_m[0]) {
-    lo = spec.lower_m;
-    hi = spec.upper_m;
-  } else {
-    if (lo[0] > hi[0]) throw Error("SPH lattice: no surfaces and no lattice box");
-    const double margin = std::ceil((spec.wall_depth_m + dp) / dp - 1e-9) * dp;
-    lo -= Vec3::Constant(margin);
-    hi += Vec3::Constant(margin);
+  const double margin = std::ceil((spec.wall_depth_m + dp) / dp - 1e-9) * dp;
+  for (int d = 0; d < 3; ++d) {
+    if (spec.lower_m[d] <= spec.upper_m[d]) {
+      lo[d] = spec.lower_m[d];
+      hi[d] = spec.upper_m[d];
+    } else {
+      if (lo[d] > hi[d]) throw Error("SPH lattice: no surfaces and no lattice box");
+      lo[d] -= margin;
+      hi[d] += margin;
+    }
   }
   Box box;
   box.lo = lo;

@@ -19,8 +19,8 @@ struct LatticeSpec {
   double wall_depth_m = 0.0;   // boundary particles within this depth behind the surfaces
   Vec3 seed_m = Vec3::Zero();  // a point inside the fluid region
   // Lattice box (points at lower + (i + ½) dp); on periodic axes its length must be a multiple
-  // of dp and the lattice fills it exactly. Empty box (lower > upper): the surfaces' bounding box
-  // plus the wall depth.
+  // of dp and the lattice fills it exactly. An axis with lower > upper takes the surfaces'
+  // bounding box plus the wall depth.
   Vec3 lower_m = Vec3::Constant(1.0), upper_m = Vec3::Constant(-1.0);
   std::array<bool, 3> periodic{false, false, false};
 };

@@ -44,7 +44,7 @@ CellBins::CellBins(const Vec3& lower_m, const Vec3& upper_m, double cell_m,
 
 bool CellBins::inside(const Vec3& p) const {
   for (int d = 0; d < 3; ++d) {
-    if (dims_[d] == 1 && !periodic_[d] && d == 2) continue;
+    if (periodic_[d] || (dims_[d] == 1 && d == 2)) continue;
     if (!(p[d] >= lower_[d] && p[d] <= upper_[d])) return false;
   }
   return true;

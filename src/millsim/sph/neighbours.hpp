@@ -73,11 +73,16 @@ class CellBins {
     const std::array<int, 3> c = cell_of(p);
     return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
   }
+  // A periodic axis takes any coordinate, by its image in the box (a moving wall's boundary
+  // particles follow their wall across the seam unwrapped).
   std::array<int, 3> cell_of(const Vec3& p) const {
     std::array<int, 3> c{};
     for (int d = 0; d < 3; ++d) {
       int v = static_cast<int>(std::floor((p[d] - lower_[d]) * inverse_cell_[d]));
-      c[d] = v < 0 ? 0 : (v >= dims_[d] ? dims_[d] - 1 : v);
+      if (periodic_[d])
+        c[d] = ((v % dims_[d]) + dims_[d]) % dims_[d];
+      else
+        c[d] = v < 0 ? 0 : (v >= dims_[d] ? dims_[d] - 1 : v);
     }
     return c;
   }

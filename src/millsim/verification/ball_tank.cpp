@@ -73,8 +73,9 @@ sph::SphSettings liquid_settings(double dp, double depth_m, double viscosity_Pa_
 }
 
 dem::DemSystem free_balls(dem::Balls balls, double dt_s, const Vec3& gravity, const Vec3& lo,
-                          const Vec3& hi) {
+                          const Vec3& hi, double period_z_m) {
   dem::DemSettings ds;
+  ds.period_z_m = period_z_m;
   ds.gravity_m_s2 = gravity;
   ds.dt_s = dt_s;
   ds.domain_lower_m = lo;

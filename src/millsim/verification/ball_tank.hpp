@@ -29,8 +29,9 @@ BallTank ball_tank(const Vec3& lo, const Vec3& hi, double level, const dem::Ball
 // 3-D liquid of the given viscosity at spacing dp, sound speed for Mach 0.1 over `depth_m`.
 sph::SphSettings liquid_settings(double dp, double depth_m, double viscosity_Pa_s);
 
-// The balls moving freely under `gravity` in the box [lo, hi], with DEM step dt_s.
+// The balls moving freely under `gravity` in the box [lo, hi], with DEM step dt_s; period_z_m > 0:
+// periodic along z with that period (lo.z = 0, hi.z = the period).
 dem::DemSystem free_balls(dem::Balls balls, double dt_s, const Vec3& gravity, const Vec3& lo,
-                          const Vec3& hi);
+                          const Vec3& hi, double period_z_m = 0.0);
 
 }  // namespace millsim::verification
