@@ -4,7 +4,8 @@
 #   pressure next to the seam equals the pressure half way along, and both equal the closed mill's
 #   at its mid-plane, which lies beyond a kernel's reach of its end walls.
 # - The wet mill (balls and pulp) runs on a slice: no pulp through the shell or inside a ball,
-#   every ball and pulp particle inside [0, L) along the axis.
+#   every ball and pulp particle inside [0, L) along the axis; on the FE lining too, with the
+#   coupled energy balance closed.
 # - A slice that is not a whole number of pulp spacings, or shorter than three of the pulp's
 #   neighbour cells, is refused naming mill.length_m.
 set -u
@@ -92,5 +93,20 @@ def z_of(frame):  # the appended raw points of a VTP frame
 for kind in ("balls", "pulp"):
     z = z_of(sorted(glob.glob(f"{d}/vtk/{kind}_*.vtp"))[-1])
     assert all(0.0 <= v < 0.09 for v in z), (kind, min(z), max(z))
+PY
+# The same wet slice on the FE lining (its two ends tied): the pulp stays inside the lining and
+# the balls, and the coupled energy balance closes to its 1 % (wet_run.sh's gate).
+"$bin" run "$wet" --out "$tmp/wet_fe" --quiet "${periodic[@]}" --set mill.length_m=0.09 \
+  --set 'structure.model="fe"' --set structure.lining_thickness_m=0.01 \
+  --set structure.element_size_m=0.03 --set pulp.charge_settle_time_s=0.02 \
+  --set drive.start_time_s=0 --set drive.ramp_time_s=0.002 --set analysis.settling_time_s=0.005 \
+  --set output.vtk_interval_s=0.01 --set 'pulp.probe_points_m=[0.1, 0.0, 0.045]' \
+  --end-time 0.01 >/dev/null 2>"$tmp/err" || fail "wet slice on the FE lining: $(cat "$tmp/err")"
+/usr/bin/python3 - "$tmp/wet_fe" <<'PY' || fail "wet slice on the FE lining: outputs"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["completed"] and s["fe_elements"] > 0 and s["pulp_particles"] > 1000
+assert s["pulp_leaked"] == 0 and s["pulp_inside_balls"] == 0, (s["pulp_leaked"], s["pulp_inside_balls"])
+assert abs(s["energy_balance_error"]) < 0.01, s["energy_balance_error"]
 PY
 echo "periodic_pulp: ok"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # A periodic slice of the SALA mill from the command line: it runs with no end walls and open
 # lifters, keeps every ball inside [0, L) along the axis, and reports the torque per metre; what
-# does not wrap across the ends (FE lining, STL liner), a conflict with mill.end_walls and a slice
-# too short for the neighbour grid are refused with exit code 2, naming the key (the pulp on a
-# periodic slice: periodic_pulp.sh).
+# does not wrap across the ends (an STL liner), a conflict with mill.end_walls and a slice too
+# short for the neighbour grid are refused with exit code 2, naming the key. The FE lining of
+# dry-elastic.toml on a slice, its two ends tied, runs with its energy balanced. (The pulp on a
+# periodic slice: periodic_pulp.sh.)
 set -u
 bin="$1"; src="$2"
 case_file="$src/cases/sala/dry.toml"
@@ -25,7 +26,6 @@ refused mill.length_m "at least 3.2" --set mill.axial_boundary=periodic --set mi
   --set mill.length_m=0.05
 printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >"$tmp/liner.stl"
 refused mill.axial_boundary "STL liner" "${periodic[@]}" --set "mill.liner_stl=\"$tmp/liner.stl\""
-refused mill.axial_boundary "FE lining" "${periodic[@]}" --set 'structure.model="fe"'
 
 # 0.15 s of a slice 4 ball diameters long, turning from 0.05 s: balls cross the seam.
 timeout 300 "$bin" run "$case_file" --quiet --out "$tmp/run" "${periodic[@]}" --end-time 0.15 \
@@ -52,5 +52,19 @@ xyz = struct.unpack_from(f"<{3 * n}d", data, off + 8)
 z = xyz[2::3]
 assert size == 24 * n and len(z) == 243, (size, n)
 assert all(0.0 <= v < 0.08 for v in z), (min(z), max(z))
+PY
+# The FE lining on a 0.09 m slice (three elements along it, the ends tied), 20 ms turning.
+timeout 300 "$bin" run "$src/cases/sala/dry-elastic.toml" --quiet --out "$tmp/fe" \
+  --set mill.axial_boundary=periodic --set mill.end_walls=false --set mill.length_m=0.09 \
+  --end-time 0.02 --set drive.start_time_s=0 --set drive.ramp_time_s=0.005 \
+  --set analysis.settling_time_s=0.01 --set output.vtk_interval_s=0.01 >"$tmp/out" 2>"$tmp/err" ||
+  fail "FE slice: $(cat "$tmp/err")"
+/usr/bin/python3 - "$tmp/fe" <<'PY' || fail "summary.json of the FE slice"
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["completed"] is True and s["fe_nodes"] > 0 and s["balls"] > 200, (s["fe_nodes"], s["balls"])
+# The tied ends exchange no work: the balls', the structure's and the drive's energies balance
+# as in the closed mill (its gate, docs/theory.md).
+assert abs(s["energy_balance_error"]) < 0.01, s["energy_balance_error"]
 PY
 echo "periodic_slice: ok"

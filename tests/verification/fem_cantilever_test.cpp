@@ -28,22 +28,29 @@ struct Beam {
   double load_N = 1000.0;
   double I() const { return h * h * h * h / 12.0; }
   double A() const { return h * h; }
+  // plate: a strip of a plate in cylindrical bending, its bending modulus E / (1 − ν²)
+  // (Timoshenko & Woinowsky-Krieger, Theory of Plates and Shells, ch. 1).
+  bool plate = false;
+  double bending_modulus() const { return plate ? E / (1.0 - nu * nu) : E; }
   double deflection_m() const {
     const double G = E / (2.0 * (1.0 + nu));
-    return load_N * L * L * L / (3.0 * E * I()) + load_N * L / (5.0 / 6.0 * G * A());
+    return load_N * L * L * L / (3.0 * bending_modulus() * I()) +
+           load_N * L / (5.0 / 6.0 * G * A());
   }
   double frequency_hz() const {
     const double bl = 1.87510407;
-    return bl * bl / (2.0 * kPi) * std::sqrt(E * I() / (rho * A() * L * L * L * L));
+    return bl * bl / (2.0 * kPi) * std::sqrt(bending_modulus() * I() / (rho * A() * L * L * L * L));
   }
 };
 
 struct CantileverResult {
   double deflection_m = 0.0, frequency_hz = 0.0, hourglass_ratio = 0.0, energy_residual = 1.0;
+  double tie_mismatch_m = 0.0;  // largest |x, y| difference of nodes tied across a seam
 };
 
 // Clamped at x = 0 (the "driven" face, held still), loaded downwards at x = L; settled with mass
-// damping, then released to swing freely.
+// damping, then released to swing freely. beam.plate: periodic along z over its width, its two
+// sides z = 0 and z = h tied (FeSettings::period_z_m), a strip of an endless plate.
 CantileverResult run_cantilever(const Beam& beam, int n_long, int n_section,
                                 fem::HexFormulation formulation,
                                 fem::HourglassForm hourglass = fem::HourglassForm::physical) {
@@ -61,6 +68,7 @@ CantileverResult run_cantilever(const Beam& beam, int n_long, int n_section,
   settings.gravity_m_s2 = Vec3::Zero();
   const double omega1 = 2.0 * kPi * beam.frequency_hz();
   settings.mass_damping_1_s = 2.0 * omega1;  // critical for the first mode
+  if (beam.plate) settings.period_z_m = beam.h;
   fem::FeSystem fe(box.mesh, steel, steel, settings);
   const double dt = fe.stable_dt_s();
 
@@ -85,6 +93,14 @@ CantileverResult run_cantilever(const Beam& beam, int n_long, int n_section,
   for (long long s = 0; s < settle_steps; ++s) fe.step(dt, 0.0, 0.0);
   CantileverResult r;
   r.deflection_m = tip_deflection();
+  if (beam.plate) {
+    const std::vector<Index> low = test::nodes_on_plane(box.mesh, 2, 0.0);
+    const std::vector<Index> high = test::nodes_on_plane(box.mesh, 2, beam.h);
+    for (std::size_t k = 0; k < low.size() && k < high.size(); ++k)
+      r.tie_mismatch_m =
+          std::max(r.tie_mismatch_m,
+                   (fe.positions_m()[low[k]] - fe.positions_m()[high[k]]).head<2>().norm());
+  }
   const fem::FeEnergy e = fe.energy();
   r.hourglass_ratio = e.hourglass_J / (e.strain_J + e.hourglass_J);
   // Energy: the load's work is what the beam stores plus what the damping took (for a load
@@ -133,6 +149,30 @@ TEST(FemCantilever, OnePointHexMatchesBeamTheory) {
                  Bound::below);
   expect_at_most({"|energy residual| of the free swing", "", "energy conservation"},
                  std::abs(r.energy_residual), 1e-3, Bound::below);
+}
+
+// The same beam as one period of an endless plate (its sides tied across the seam): it bends
+// and swings as a plate strip in cylindrical bending, 1/(1 − ν²) = 1.099 times as stiff, and the
+// tied nodes move as one.
+TEST(FemCantilever, PeriodicStripBendsAsAPlate) {
+  Beam plate;
+  plate.plate = true;
+  const CantileverResult r = run_cantilever(plate, 25, 5, fem::HexFormulation::reduced);
+  std::printf(
+      "periodic strip 25x5x5: deflection %.5g m (plate %.5g, beam %.5g), f1 %.5g Hz "
+      "(plate %.5g), tied nodes apart by %.3g m\n",
+      r.deflection_m, plate.deflection_m(), Beam{}.deflection_m(), r.frequency_hz,
+      plate.frequency_hz(), r.tie_mismatch_m);
+  expect_relative({"periodic strip: static tip deflection", "m",
+                   "plate strip in cylindrical bending, E / (1 - nu^2) (Timoshenko & "
+                   "Woinowsky-Krieger ch. 1) + Timoshenko shear term"},
+                  r.deflection_m, plate.deflection_m(), 0.02);
+  expect_relative({"periodic strip: first bending frequency", "Hz",
+                   "plate strip: beam frequency with E / (1 - nu^2)"},
+                  r.frequency_hz, plate.frequency_hz(), 0.02);
+  // Tied nodes share every acceleration to the bit: they stay exactly one period apart.
+  expect_at_most({"periodic strip: tied nodes' x, y apart", "m", "the tie: one node"},
+                 r.tie_mismatch_m, 0.0);
 }
 
 // Mesh refinement study (docs/theory.md sec. 11): run with MILLSIM_FEM_STUDY=1; skipped in CI.

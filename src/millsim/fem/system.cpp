@@ -172,7 +172,19 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
       Vec3 f_damp = Vec3::Zero();
       if (alpha > 0.0)
         f_damp = -alpha * mass_[n] * (v_[n] - omega_now_rad_s * Vec3::UnitZ().cross(x_[n]));
-      a_[n] = (f + f_damp) / mass_[n];
+      const Index p = tie_[n];
+      if (p < 0) {
+        a_[n] = (f + f_damp) / mass_[n];
+      } else {
+        // Tied across the seam: both nodes take the acceleration of their summed force and mass
+        // (the same sums in either order, so the two stay equal to the bit).
+        const auto q = static_cast<std::size_t>(p);
+        Vec3 fq =
+            mass_[q] * settings_.gravity_m_s2 + applied_load_N[q] + surface_load_[q] - f_int_[q];
+        if (alpha > 0.0)
+          fq += -alpha * mass_[q] * (v_[q] - omega_now_rad_s * Vec3::UnitZ().cross(x_[q]));
+        a_[n] = ((f + f_damp) + fq) / (mass_[n] + mass_[q]);
+      }
       if (axial_fixed_[n]) a_[n][2] = -v_[n][2] / dt_s;  // the roller's reaction: u_z, v_z = 0
       v_new_[n] = v_[n] + dt_s * a_[n];
       x_new_[n] = x_[n] + dt_s * v_new_[n];

@@ -27,6 +27,9 @@ struct FeSettings {
   double dt_fraction = 0.9;  // of the smallest element's stable step
   Vec3 gravity_m_s2 = Vec3(0.0, -9.80665, 0.0);
   double check_interval_steps = 200;  // how often the deformed mesh's stable step is rechecked
+  // > 0: the mesh is one period of a structure periodic along z. Each node on z = 0 is tied to
+  // the node at the same x, y on z = period_z_m: the two move as one node of their summed mass.
+  double period_z_m = 0.0;
 };
 
 // Energies of the structure (J), integrated over the run by the midpoint rule.
@@ -158,6 +161,7 @@ class FeSystem {
   void set_up_tetrahedra();
   void set_up_node_slots();
   void set_up_fixed_nodes();
+  void set_up_periodic_ties();
   void set_up_contact_surface();
 
   std::string region_text(std::size_t e) const;  // "lining" or "lifter N", for messages
@@ -184,6 +188,7 @@ class FeSystem {
   std::vector<char> driven_;
   std::vector<Index> driven_nodes_;
   std::vector<char> axial_fixed_;  // nodes on an axial symmetry plane (u_z = 0)
+  std::vector<Index> tie_;         // the node's partner across a periodic seam, or -1
 
   // Element forces by slot (8 per hexahedron, then 4 per tetrahedron), summed into nodes through
   // the node -> slot lists: no two threads write one node.

@@ -103,6 +103,7 @@ FeSystem::FeSystem(Mesh mesh, Material lining, Material lifter_material, FeSetti
 
   set_up_node_slots();
   set_up_fixed_nodes();
+  set_up_periodic_ties();
   set_up_contact_surface();
   x_ = mesh_.nodes_m;
   v_.assign(nn, Vec3::Zero());
@@ -134,8 +135,7 @@ void FeSystem::set_up_hexahedra() {
     const Material& mat = material_[material_of_[e]];
     const HexFull full = hex_full_reference(X);
     for (double w : full.weight_m3)
-      if (!(w > 0.0))
-        throw element_error(e, "hexahedron", region_text(e), full.volume_m3);
+      if (!(w > 0.0)) throw element_error(e, "hexahedron", region_text(e), full.volume_m3);
     if (settings_.hex == HexFormulation::reduced)
       hex_reduced_[e] = hex_reduced_reference(X);
     else
@@ -185,8 +185,7 @@ void FeSystem::set_up_tetrahedra() {
     const Material& mat = material_[material_of_[nh + e]];
     tet_[e] = tet_reference(X);
     if (!(tet_[e].volume_m3 > 0.0))
-      throw element_error(nh + e, "tetrahedron", region_text(nh + e),
-                          tet_[e].volume_m3);
+      throw element_error(nh + e, "tetrahedron", region_text(nh + e), tet_[e].volume_m3);
     for (int a = 0; a < 4; ++a)
       mass_[mesh_.tets[e][a]] += 0.25 * mat.density_kg_m3 * tet_[e].volume_m3;
     const std::vector<Vec3> Xv(X.begin(), X.end());
@@ -258,6 +257,60 @@ void FeSystem::set_up_fixed_nodes() {
                         kAxialSymmetrySet, f.nodes[0], z, n, mesh_.nodes_m[n][2]));
       axial_fixed_[n] = 1;
     }
+  }
+}
+
+// Periodic along z: every node on z = 0 meets the node at its x, y on z = L (to 1e-9 of the
+// mesh's size), and no node lies beyond the period.
+void FeSystem::set_up_periodic_ties() {
+  const std::size_t nn = mesh_.node_count();
+  tie_.assign(nn, -1);
+  const double L = settings_.period_z_m;
+  if (!(L > 0.0)) return;
+  double size = 0.0;
+  for (const Vec3& x : mesh_.nodes_m) size = std::max(size, x.cwiseAbs().maxCoeff());
+  const double tol = 1e-9 * std::max(size, L);
+  std::vector<Index> low, high;
+  for (std::size_t n = 0; n < nn; ++n) {
+    const double z = mesh_.nodes_m[n][2];
+    if (z < -tol || z > L + tol)
+      throw Error(
+          fmt::format("the structure mesh is not one period along z: node {} lies at "
+                      "z = {} m, outside [0, {}] m",
+                      n, z, L));
+    if (std::abs(z) <= tol) low.push_back(static_cast<Index>(n));
+    if (std::abs(z - L) <= tol) high.push_back(static_cast<Index>(n));
+  }
+  // Partners by their x, y: sorted, then matched in order.
+  auto by_xy = [&](Index a, Index b) {
+    const Vec3 &p = mesh_.nodes_m[a], &q = mesh_.nodes_m[b];
+    if (std::abs(p[0] - q[0]) > tol) return p[0] < q[0];
+    return p[1] < q[1] - tol;
+  };
+  std::sort(low.begin(), low.end(), by_xy);
+  std::sort(high.begin(), high.end(), by_xy);
+  const std::size_t pairs = std::min(low.size(), high.size());
+  for (std::size_t k = 0; k <= pairs; ++k) {
+    const bool matched =
+        k < pairs && (mesh_.nodes_m[low[k]] - mesh_.nodes_m[high[k]]).head<2>().norm() <= tol;
+    if (matched) {
+      if (driven_[low[k]] != driven_[high[k]])
+        throw Error(
+            fmt::format("the structure mesh is not periodic along z: node {} is driven "
+                        "and its partner {} on the other end is not",
+                        driven_[low[k]] ? low[k] : high[k], driven_[low[k]] ? high[k] : low[k]));
+      tie_[low[k]] = high[k];
+      tie_[high[k]] = low[k];
+      continue;
+    }
+    if (k == pairs && low.size() == high.size()) break;
+    const Index n = k < low.size() ? low[k] : high[k];
+    const Vec3& x = mesh_.nodes_m[n];
+    throw Error(
+        fmt::format("the structure mesh is not periodic along z: node {} at ({:.6g}, "
+                    "{:.6g}, {:.6g}) m has no partner at the same x, y on the other end "
+                    "(z = 0 has {} nodes, z = {} m has {})",
+                    n, x[0], x[1], x[2], low.size(), L, high.size()));
   }
 }
 

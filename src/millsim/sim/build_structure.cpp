@@ -62,7 +62,18 @@ void Simulation::build_structure() {
     throw Error(
         "the structure mesh has no driven surface (the faces bolted to the shell): name "
         "them with the physical group \"driven\"");
-  fe_ = std::make_unique<fem::FeSystem>(std::move(mesh), st.lining, st.lifters, st.settings);
+  fem::FeSettings settings = st.settings;
+  // On a periodic slice the lining's two ends are one: their nodes are tied.
+  if (s.drum.periodic) settings.period_z_m = s.drum.length_m;
+  try {
+    fe_ = std::make_unique<fem::FeSystem>(std::move(mesh), st.lining, st.lifters, settings);
+  } catch (const Error& e) {
+    if (!s.drum.periodic || st.mesh_file.empty()) throw;
+    throw InputError("structure.mesh_file", "\"" + st.mesh_file.string() + "\"",
+                     fmt::format("a mesh one period of mill.length_m = {} m long, its ends "
+                                 "matching node for node, on a periodic slice ({})",
+                                 s.drum.length_m, e.what()));
+  }
   fem::FeSystem& fe = *fe_;
 
   // Probes: three on a generated mesh, then the user's.

@@ -224,16 +224,11 @@ void read_systems(const config::Config& c, Scenario& s) {
                      "true with pulp.enabled = true and structure.model = \"fe\": the pulp on "
                      "the FE lining runs in the wet mill, with the charge (the pulp alone runs in "
                      "the rigid mill)");
-  // What does not wrap across the periodic ends: the FE lining's mesh, and an STL liner (which
-  // may close its ends).
-  const char* no_wrap = s.structure.fe         ? "the FE lining (structure.model = \"fe\")"
-                        : !s.liner_stl.empty() ? "an STL liner (mill.liner_stl)"
-                                               : nullptr;
-  if (s.drum.periodic && no_wrap)
+  // An STL liner does not wrap across the periodic ends (it may close them).
+  if (s.drum.periodic && !s.liner_stl.empty())
     throw InputError("mill.axial_boundary", "\"periodic\"",
-                     fmt::format("\"end_walls\" with {}: the balls and the pulp on the rigid "
-                                 "parametric drum wrap across periodic ends",
-                                 no_wrap));
+                     "\"end_walls\" with an STL liner (mill.liner_stl): the balls and the pulp "
+                     "wrap across periodic ends on the parametric drum or the FE lining");
   if (s.pulp.enabled && !s.liner_stl.empty())
     throw InputError("mill.liner_stl", "\"" + c.string("mill.liner_stl") + "\"",
                      "empty with pulp.enabled = true: the pulp's walls are built from the "
