@@ -284,6 +284,46 @@ assert len(early) >= 2
 for x, y in early:
     assert abs(x - y) <= 1e-5 * abs(x) + 1e-12, (x, y)
 PY
+# Periodic slices on 2 ranks against 1: the first and the last slab meet across the seam. The dry
+# slice (balls crossing the seam and the cut) to round-off as the closed mill; the wet slice over
+# its first 10 ms, as the wet mill's first 15 ms above. The FE lining's ties would join the
+# first and the last slab: refused on ranks.
+slice=(--quiet --set mill.axial_boundary=periodic --set mill.end_walls=false)
+dslice=("${slice[@]}" --set mill.length_m=0.1 --set contact.dt_fraction=0.1
+        --set drive.start_time_s=0.05 --set drive.ramp_time_s=0.05 --set analysis.settling_time_s=0.1
+        --set output.vtk_interval_s=0.1)
+wslice=("${slice[@]}" --set mill.length_m=0.09 --set pulp.charge_settle_time_s=0.02
+        --set drive.start_time_s=0 --set drive.ramp_time_s=0.002 --set analysis.settling_time_s=0.003
+        --set output.vtk_interval_s=0.005 --set 'pulp.probe_points_m=[0.1, 0.0, 0.045]')
+"$bin" run "$case" --out "$tmp/ps1" --end-time 0.2 "${dslice[@]}" > /dev/null 2> "$tmp/ps.err" &&
+  mpi run "$case" --out "$tmp/ps2" --end-time 0.2 "${dslice[@]}" > /dev/null 2>> "$tmp/ps.err" &&
+  "$bin" run "$wcase" --out "$tmp/pw1" --end-time 0.01 "${wslice[@]}" > /dev/null 2>> "$tmp/ps.err" &&
+  mpi run "$wcase" --out "$tmp/pw2" --end-time 0.01 "${wslice[@]}" > /dev/null 2>> "$tmp/ps.err" ||
+  fail "periodic slices: $(cat "$tmp/ps.err")"
+/usr/bin/python3 - "$tmp" <<'PY' || fail "periodic slices: 2 ranks differ from 1"
+import csv, json, os, sys
+t = sys.argv[1]
+for one, two, key in (("ps1", "ps2", "torque.csv"), ("pw1", "pw2", "torque_full.csv")):
+    a = json.load(open(os.path.join(t, one, "summary.json")))
+    b = json.load(open(os.path.join(t, two, "summary.json")))
+    assert b["ranks"] == 2 and b["completed"] is True and min(b["rank_balls"]) > 0
+    assert sum(b["rank_balls"]) == b["balls"] == a["balls"], (b["rank_balls"], a["balls"])
+    if one == "pw1":
+        assert sum(b["rank_pulp_particles"]) == b["pulp_particles"] == a["pulp_particles"]
+        assert b["pulp_leaked"] == 0 and b["pulp_inside_balls"] == 0
+    ta = list(csv.reader(open(os.path.join(t, one, key))))[1:]
+    tb = list(csv.reader(open(os.path.join(t, two, key))))[1:]
+    assert len(ta) == len(tb) > 10
+    for ra, rb in zip(ta, tb):
+        x, y = float(ra[2]), float(rb[2])
+        assert ra[0] == rb[0] and abs(x - y) <= 1e-9 * (abs(x) + 1e-3), (one, ra, rb)
+PY
+mpi run "$src/cases/sala/dry-elastic.toml" --out "$tmp/pfe" "${slice[@]}" --set mill.length_m=0.09 \
+  > /dev/null 2> "$tmp/pfe.err"
+code=$?
+[[ $code -eq 2 ]] || fail "a periodic slice on the FE lining on 2 ranks: exit code $code, expected 2"
+grep -q "mill.axial_boundary" "$tmp/pfe.err" || fail "periodic FE on ranks: $(cat "$tmp/pfe.err")"
+
 # Commands that are not spread are refused, not run twice into the same files.
 mpi verify "$src/cases/verification/sph-dam-break-2d.toml" --out "$tmp/verify" > /dev/null 2> "$tmp/verify.err"
 code=$?

@@ -1,11 +1,14 @@
 // A random polydisperse charge tumbling in a turning closed box, long along z: the test case of
 // the DEM over slabs (tests/mpi, tests/unit/dem/distributed_threads_test.cpp). Balls cross the
 // middle of the box many times in 6 000 steps. expect_one_rank_trajectories() is the test: the
-// slabs must give one rank's trajectories bit for bit (docs/parallel.md).
+// slabs must give one rank's trajectories bit for bit (docs/parallel.md). Periodic: the box is
+// open at its two ends and periodic along z over its length, and balls cross the seam too, from
+// the last slab into the first and back.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -40,7 +43,7 @@ struct TumblingBox {
     return balls;
   }
 
-  static dem::DemSystem system() {
+  static dem::DemSystem system(bool periodic = false) {
     dem::Material soft;  // soft enough for a 4 µs step at these speeds
     soft.youngs_modulus_Pa = 5e8;
     soft.poisson_ratio = 0.3;
@@ -51,9 +54,26 @@ struct TumblingBox {
     settings.dt_s = 4e-6;
     settings.domain_lower_m = Vec3(-0.1, -0.1, -0.05);
     settings.domain_upper_m = Vec3(0.1, 0.1, 0.2);
-    std::vector<geometry::TriangleMesh> walls = {
+    geometry::TriangleMesh box =
         geometry::closed_box(Vec3(-kHalfWidth_m, -kHalfWidth_m, 0.0),
-                             Vec3(kHalfWidth_m, kHalfWidth_m, kLength_m), "box")};
+                             Vec3(kHalfWidth_m, kHalfWidth_m, kLength_m), "box");
+    if (periodic) {
+      settings.period_z_m = kLength_m;
+      settings.domain_lower_m.z() = 0.0;
+      settings.domain_upper_m.z() = kLength_m;
+      // The ends open: only the four sides along z.
+      std::vector<std::array<Index, 3>> sides;
+      for (const auto& t : box.triangles) {
+        bool end = true;
+        for (const Index n : t) {
+          const double z = box.nodes_m[static_cast<std::size_t>(n)].z();
+          end = end && std::abs(z - box.nodes_m[static_cast<std::size_t>(t[0])].z()) < 1e-12;
+        }
+        if (!end) sides.push_back(t);
+      }
+      box.triangles = std::move(sides);
+    }
+    std::vector<geometry::TriangleMesh> walls = {std::move(box)};
     return dem::DemSystem(charge(), law, law, std::move(walls), settings);
   }
 
@@ -64,6 +84,7 @@ struct TumblingBox {
 struct TumblingTrace {
   std::vector<double> torque_Nm;
   std::vector<std::uint8_t> crossed;  // per ball: its centre was in another slab than at the start
+  std::vector<std::uint8_t> wrapped;  // per ball: its centre crossed the periodic seam
   std::vector<std::size_t> pair_contacts;
   dem::EnergyBudget energy;
   long long rebuilds = 0;
@@ -77,6 +98,9 @@ inline TumblingTrace run_tumbling(dem::DemSystem& system, bool check_counts, con
   TumblingTrace t;
   const dem::Balls start = TumblingBox::charge();
   t.crossed.assign(start.size(), 0);
+  t.wrapped.assign(start.size(), 0);
+  std::vector<double> z_last;
+  for (const Vec3& p : start.position_m) z_last.push_back(p.z());
   const long long first_rebuilds = system.neighbour_rebuilds();
   for (int s = 1; s <= TumblingBox::kSteps; ++s) {
     TumblingBox::step(system, s);
@@ -85,9 +109,12 @@ inline TumblingTrace run_tumbling(dem::DemSystem& system, bool check_counts, con
     if (check_counts) {
       EXPECT_EQ(system.global_ball_count(), start.size()) << "step " << s;
     } else {
-      for (std::size_t b = 0; b < start.size(); ++b)
-        t.crossed[b] |=
-            slabs.owner(system.balls().position_m[b].z()) != slabs.owner(start.position_m[b].z());
+      for (std::size_t b = 0; b < start.size(); ++b) {
+        const double z = system.balls().position_m[b].z();
+        t.crossed[b] |= slabs.owner(z) != slabs.owner(start.position_m[b].z());
+        t.wrapped[b] |= std::abs(z - z_last[b]) > 0.5 * TumblingBox::kLength_m;
+        z_last[b] = z;
+      }
     }
   }
   t.energy = system.energy();
@@ -98,10 +125,10 @@ inline TumblingTrace run_tumbling(dem::DemSystem& system, bool check_counts, con
 // The system spread over the ranks of `comm` against `serial`, the same system stepped on one
 // rank (its trace from run(serial, false, slabs)). Call on every rank.
 inline void expect_one_rank_trajectories(const Comm& comm, const dem::DemSystem& serial,
-                                         const TumblingTrace& reference) {
-  const Slabs slabs = Slabs::uniform(0.0, TumblingBox::kLength_m, comm.size());
+                                         const TumblingTrace& reference, bool periodic = false) {
+  const Slabs slabs = Slabs::uniform(0.0, TumblingBox::kLength_m, comm.size(), periodic);
 
-  dem::DemSystem spread = TumblingBox::system();
+  dem::DemSystem spread = TumblingBox::system(periodic);
   spread.distribute(comm, slabs);
   const TumblingTrace trace = run_tumbling(spread, true, slabs);
   EXPECT_GT(trace.rebuilds, 10) << "the balls must move enough to migrate";
@@ -118,7 +145,7 @@ inline void expect_one_rank_trajectories(const Comm& comm, const dem::DemSystem&
     const dem::Balls& ref = serial.balls();
     ASSERT_EQ(all.size(), ref.size());  // (after the last collective: returning is safe)
     double mass = 0.0, ref_mass = 0.0;
-    int crossed = 0;
+    int crossed = 0, wrapped = 0;
     for (std::size_t b = 0; b < ref.size(); ++b) {
       ASSERT_EQ(all.position_m[b], ref.position_m[b]) << "ball " << b;
       ASSERT_EQ(all.velocity_m_s[b], ref.velocity_m_s[b]) << "ball " << b;
@@ -126,10 +153,14 @@ inline void expect_one_rank_trajectories(const Comm& comm, const dem::DemSystem&
       mass += all.mass_kg[b];
       ref_mass += ref.mass_kg[b];
       crossed += reference.crossed[b];
+      wrapped += reference.wrapped[b];
     }
     EXPECT_EQ(mass, ref_mass);
     if (comm.size() > 1) {
       EXPECT_GE(crossed, 10) << "balls must have changed slab";
+    }
+    if (periodic) {
+      EXPECT_GE(wrapped, 5) << "balls must have crossed the seam";
     }
   }
   // Sums over balls in another order: equal to round-off.

@@ -123,7 +123,7 @@ void add_mill_keys(Schema& s) {
              "the end walls of an industrial mill. The torque is then also given per metre of "
              "mill (docs/theory.md §8). With the pulp the slice is a whole number of pulp.dp_m "
              "and at least three of the pulp's neighbour cells; the FE lining's two ends are "
-             "tied. On one rank; an STL liner keeps end walls."));
+             "tied (on one rank). An STL liner keeps end walls."));
   s.add(real("mill.facet_angle_deg", "1.0", "deg", 0.1, 10.0,
              "Angle subtended by one facet of the triangulated shell (smaller is smoother)."));
   s.add(text("mill.wall_contact", "\"exact\"", {"exact", "facets"},

@@ -224,7 +224,7 @@ void Simulation::build_dem() {
   dem_ = std::make_unique<dem::DemSystem>(std::move(balls), bb, bw, std::move(walls), settings);
   // Over several ranks: slabs of equal length along the axis (docs/parallel.md).
   if (comm_->size() > 1)
-    dem_->distribute(*comm_, Slabs::uniform(0.0, s.drum.length_m, comm_->size()));
+    dem_->distribute(*comm_, Slabs::uniform(0.0, s.drum.length_m, comm_->size(), s.drum.periodic));
 }
 
 }  // namespace millsim::sim

@@ -29,7 +29,9 @@ std::unique_ptr<PulpModel> Simulation::new_pulp() const {
 void Simulation::spread_pulp() {
   if (comm_->size() > 1)
     pulp_->mutable_system().distribute(
-        *comm_, Slabs::uniform(0.0, scenario_.drum.length_m, comm_->size()), /*axis=*/2);
+        *comm_,
+        Slabs::uniform(0.0, scenario_.drum.length_m, comm_->size(), scenario_.drum.periodic),
+        /*axis=*/2);
 }
 
 void Simulation::build_pulp_info() {

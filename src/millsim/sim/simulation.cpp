@@ -16,10 +16,11 @@ Simulation::Simulation(Scenario scenario)
   drive_ = DriveProfile{s.omega_rad_s(), s.drive.start_time_s, s.drive.ramp_time_s};
   info_.critical_speed_rpm = s.drive.critical_speed_rpm;
   info_.speed_rpm = s.drive.speed_rpm;
-  // The slabs over ranks do not wrap: the last slab is not the first one's neighbour.
-  if (s.drum.periodic && comm_->size() > 1)
+  // Over ranks the FE lining's ties would join nodes of the first and the last slab.
+  if (s.drum.periodic && s.structure.fe && comm_->size() > 1)
     throw InputError("mill.axial_boundary", "\"periodic\"",
-                     fmt::format("\"end_walls\" on {} ranks: a periodic slice runs on one rank "
+                     fmt::format("\"end_walls\" with the FE lining (structure.model = \"fe\") "
+                                 "on {} ranks: a periodic slice on the FE lining runs on one rank "
                                  "(use threads: run.threads)",
                                  comm_->size()));
   if (s.charge_enabled) build_dem();

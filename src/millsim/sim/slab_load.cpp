@@ -5,7 +5,7 @@ namespace millsim::sim {
 SlabLoad Simulation::slab_load(int ranks) const {
   SlabLoad load;
   if (ranks < 1) return load;
-  const Slabs slabs = Slabs::uniform(0.0, scenario_.drum.length_m, ranks);
+  const Slabs slabs = Slabs::uniform(0.0, scenario_.drum.length_m, ranks, scenario_.drum.periodic);
   load.cuts_m = slabs.cuts_m();
   auto count = [&](const std::vector<double>& zs, double halo, std::vector<std::size_t>& own,
                    std::vector<std::size_t>& ghosts) {

@@ -31,8 +31,11 @@ void SphSystem::distribute(const Comm& comm, Slabs slabs, int axis) {
   if (axis < 0 || axis > 2 || (settings_.dimension == 2 && axis == 2))
     throw Error(fmt::format("SPH: slab axis {} is not an axis of the {}-D fluid", axis,
                             settings_.dimension));
-  if (settings_.periodic[static_cast<std::size_t>(axis)])
-    throw Error(fmt::format("SPH: the slab axis {} is periodic (not supported over ranks)", axis));
+  // A periodic slab axis needs slabs that close into a ring over the same period.
+  const double period = settings_.domain_upper_m[axis] - settings_.domain_lower_m[axis];
+  if (settings_.periodic[static_cast<std::size_t>(axis)] && std::abs(slabs.period_m() - period) > 1e-12 * period)
+    throw Error(fmt::format("SPH: the slab axis {} is periodic over {} m, the slabs over {} m",
+                            axis, period, slabs.period_m()));
   if (!fluid_at_build_.empty()) throw Error("SPH: distribute() must come before initialise()");
   comm_ = &comm;
   slabs_ = std::move(slabs);

@@ -11,15 +11,15 @@ namespace {
 
 using millsim::test::TumblingBox;
 
-void check_ranks(int ranks) {
+void check_ranks(int ranks, bool periodic = false) {
   millsim::set_thread_count(1);
-  millsim::dem::DemSystem serial = TumblingBox::system();
+  millsim::dem::DemSystem serial = TumblingBox::system(periodic);
   const auto reference = millsim::test::run_tumbling(
-      serial, false, millsim::Slabs::uniform(0.0, TumblingBox::kLength_m, ranks));
+      serial, false, millsim::Slabs::uniform(0.0, TumblingBox::kLength_m, ranks, periodic));
   millsim::test::ThreadRanks world(ranks);
   world.run([&](const millsim::Comm& comm) {
     millsim::set_thread_count(1);  // one OpenMP thread per in-process rank
-    millsim::test::expect_one_rank_trajectories(comm, serial, reference);
+    millsim::test::expect_one_rank_trajectories(comm, serial, reference, periodic);
   });
 }
 
@@ -28,6 +28,11 @@ TEST(DistributedDem, TwoInProcessRanksGiveOneRanksTrajectories) {
 }
 TEST(DistributedDem, ThreeInProcessRanksGiveOneRanksTrajectories) {
   check_ranks(3);
+}
+// Periodic along z: the first and the last slab meet across the seam.
+TEST(DistributedDem, PeriodicSlabsGiveOneRanksTrajectories) {
+  check_ranks(2, /*periodic=*/true);
+  check_ranks(3, /*periodic=*/true);
 }
 
 }  // namespace
