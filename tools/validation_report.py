@@ -58,6 +58,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # its sibling modules, imported
+import validation_periodic  # noqa: E402  (the periodic-slice section, validation/periodic/)
 import validation_wear  # noqa: E402  (the liner-wear section, from validation/wear/)
 
 DPI = 100
@@ -1132,6 +1133,7 @@ def main(argv=None):
     outcomes = []
     studies_section(page, args.studies_dir, outcomes)
     validation_wear.wear_section(page, outcomes)
+    validation_periodic.periodic_section(page, outcomes)
 
     page.add("## What millsim gets right and where it is uncertain", "")
     if tests:
