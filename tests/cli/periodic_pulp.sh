@@ -26,16 +26,19 @@ refused() {
 water="$src/cases/sala/water-only.toml"
 refused "$water" "whole number of pulp spacings" "${periodic[@]}" --set mill.length_m=0.115
 refused "$water" "three pulp neighbour cells" "${periodic[@]}" --set mill.length_m=0.08
+refused "$water" "three pulp neighbour cells" "${periodic[@]}" --set pulp.dp_m=0.015 \
+  --set mill.length_m=0.15
 
-# Water at rest, dp = 10 mm, in an 0.11 m slice (11 spacings) and in the closed mill as long:
-# probes 1 mm from the seam (both sides) and half way, 10 mm above the bottom of the shell.
-rest=(--quiet --set mill.length_m=0.11 --set mill.lifters.count=0 --set drive.fraction_of_critical=0
-      --set drive.start_time_s=0 --set drive.ramp_time_s=0 --set analysis.settling_time_s=0.1
-      --set output.vtk_interval_s=0.1
-      --set 'pulp.probe_points_m=[0.0, -0.14, 0.001, 0.0, -0.14, 0.055, 0.0, -0.14, 0.109]')
-"$bin" run "$water" --out "$tmp/slice" "${rest[@]}" "${periodic[@]}" --end-time 0.3 >/dev/null \
+# Water at rest, dp = 15 mm (coarse, as pulp_run.sh), in an 0.165 m slice (11 spacings) and in
+# the closed mill as long: probes 1 mm from the seam (both sides) and half way, a spacing above
+# the bottom of the shell.
+rest=(--quiet --set pulp.dp_m=0.015 --set mill.length_m=0.165 --set mill.lifters.count=0
+      --set drive.fraction_of_critical=0 --set drive.start_time_s=0 --set drive.ramp_time_s=0
+      --set analysis.settling_time_s=0.1 --set output.vtk_interval_s=0.1
+      --set 'pulp.probe_points_m=[0.0, -0.135, 0.001, 0.0, -0.135, 0.0825, 0.0, -0.135, 0.164]')
+"$bin" run "$water" --out "$tmp/slice" "${rest[@]}" "${periodic[@]}" --end-time 0.2 >/dev/null \
   2>"$tmp/err" || fail "water at rest, slice: $(cat "$tmp/err")"
-"$bin" run "$water" --out "$tmp/closed" "${rest[@]}" --end-time 0.3 >/dev/null 2>"$tmp/err" ||
+"$bin" run "$water" --out "$tmp/closed" "${rest[@]}" --end-time 0.2 >/dev/null 2>"$tmp/err" ||
   fail "water at rest, closed: $(cat "$tmp/err")"
 /usr/bin/python3 - "$tmp/slice" "$tmp/closed" <<'PY' || fail "pressure along the slice at rest"
 import csv, json, math, sys
@@ -49,14 +52,14 @@ assert s["completed"] and s["pulp_leaked"] == 0, (s["completed"], s["pulp_leaked
 seam_lo, mid, seam_hi = mean_probes(sys.argv[1])
 closed_mid = mean_probes(sys.argv[2])[1]
 # The slice has no seam: at rest its pressure field is the same at every z, up to the lattice's
-# noise at rest (0.3 % between the two runs here); 1 % is a third of a spacing of depth.
+# noise at rest (0.4 % between the two runs here); 1 % is a tenth of a spacing of depth.
 for p in (seam_lo, seam_hi):
     assert abs(p / mid - 1) < 0.01, (seam_lo, mid, seam_hi)
 assert abs(mid / closed_mid - 1) < 0.01, (mid, closed_mid)
 # Hydrostatics: the pool's depth h from its particles (area N dp³ / L of a circular segment of
 # the R = 0.15 m shell), the probe dp above the shell: rho g (h - dp). 5 %: the probe samples one
-# spacing from the wall of a pool ten spacings deep (the tank verification, finer, holds 1 %).
-R, dp, L = 0.15, 0.01, 0.11
+# spacing from the wall of a pool seven spacings deep (the tank verification, finer, holds 1 %).
+R, dp, L = 0.15, 0.015, 0.165
 area = s["pulp_particles"] * dp**3 / L
 lo, hi = 0.0, 2 * math.pi  # the segment's central angle: (θ − sin θ) R² / 2 = area
 for _ in range(100):
