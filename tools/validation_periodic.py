@@ -55,13 +55,12 @@ def sala_part(page, folder, outcomes):
                  "Run `bash scripts/validate_periodic.sh sala`.", "")
         outcomes.append(("periodic slices", "NOT RUN", ""))
         return
-    page.add("| run | L (m) | balls | torque (N m) | per metre (N m/m) | stationary from (s) |"
-             " wall time (s) |", "|---|---|---|---|---|---|---|")
+    page.add("| run | L (m) | balls | torque (N m) | per metre (N m/m) | stationary from (s) |",
+             "|---|---|---|---|---|---|")
     for name, (s, L) in runs.items():
         page.add(f"| {name} | {L:.2f} | {s['balls']} | {s['torque_mean_Nm']:.3f} ± "
                  f"{s['torque_mean_se_Nm']:.3f} | {s['torque_mean_Nm'] / L:.2f} ± "
-                 f"{s['torque_mean_se_Nm'] / L:.2f} | {s['steady_state_from_s']:.2f} | "
-                 f"{s['wall_time_s']:.0f} |")
+                 f"{s['torque_mean_se_Nm'] / L:.2f} | {s['steady_state_from_s']:.2f} |")
     page.add("")
     (s1, L1), (s2, L2) = runs["closed_045"], runs["closed_090"]
     T1, e1, T2, e2 = (s1["torque_mean_Nm"], s1["torque_mean_se_Nm"], s2["torque_mean_Nm"],
@@ -156,9 +155,22 @@ def industrial_part(page, folder, outcomes):
              f"(Morrell: {s['power_model_morrell_toe_deg']:.0f}°, "
              f"{s['power_model_morrell_shoulder_deg']:.0f}°) |",
              f"| scaled to an 8 m mill (cylinder only) | {8 * P / L / 1e6:.2f} MW |",
-             f"| cost | {s['steps']} steps of {s['dt_s']:.3g} s, "
-             f"{s['ball_steps_per_s']:.3g} ball-steps/s, {s['wall_time_s'] / 60:.0f} min on "
-             f"{s['threads']} threads |", "")
+             f"| steps | {s['steps']} of {s['dt_s']:.3g} s |", "")
+    timing_path = os.path.join(folder, "timing.json")
+    if os.path.exists(timing_path):
+        t = json.load(open(timing_path))
+        rate = t["ball_steps_per_s"]
+        whole = s["steps"] * s["balls"] / rate
+        page.add(f"Cost: {rate:.3g} ball-steps/s alone on {t['threads']} threads, measured by "
+                 f"resuming the run for its last {t['simulated_s']:.2f} s with nothing else "
+                 f"running (`{t['command']}`): {t['wall_s']:.0f} s of wall time, so the whole "
+                 f"16 s take about {whole / 60:.0f} min on 2 cores "
+                 f"(`millsim info` estimates {t['info_estimate_s'] / 60:.0f} min). The cached "
+                 f"run itself took {s['wall_time_s'] / 60:.0f} min, sharing the two cores with "
+                 "other runs.", "")
+    else:
+        page.add(f"Cost: the cached run took {s['wall_time_s'] / 60:.0f} min on "
+                 f"{s['threads']} threads ({s['ball_steps_per_s']:.3g} ball-steps/s).", "")
     frame = os.path.join(folder, "balls_last.csv")
     if os.path.exists(frame):
         plot_charge(frame, s, os.path.join(page.figdir, "periodic_industrial_charge.png"))
