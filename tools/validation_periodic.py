@@ -128,7 +128,8 @@ def industrial_part(page, folder, outcomes):
              "steel balls at J = 0.3, 75 % of critical (14.2 rpm), as a slice four balls long "
              "(0.24 m) with periodic ends. Morrell's C-model (Morrell 1996; the scenario's "
              "`power_model_morrell_*`) is the reference of industrial ball-mill power: its net "
-             "power is 1.26 × the charge-motion power of his continuum charge.", "")
+             "power is 1.26 × the charge-motion power of his continuum charge. Bond's and "
+             "Rowland's kW per tonne of balls of plant mills (docs/theory.md §16) is the other.", "")
     s = read_summary(folder)
     if s is None:
         page.add(f"**Not run**: no `{folder}/summary.json`. Run "
@@ -151,6 +152,9 @@ def industrial_part(page, folder, outcomes):
              f"(charge motion {motion / L / 1e3:.1f} kW/m) |",
              f"| millsim / Morrell net | {P / morrell:.3f} |",
              f"| millsim / Morrell charge motion | {P / motion:.3f} |",
+             f"| Bond/Rowland (plant mills, kW per tonne of balls), per metre | "
+             f"{s['power_model_bond_rowland_W'] / L / 1e3:.1f} kW/m (millsim / Bond/Rowland "
+             f"{P / s['power_model_bond_rowland_W']:.3f}) |",
              f"| toe, shoulder (DEM) | {s['toe_angle_deg']:.0f}°, {s['shoulder_angle_deg']:.0f}° "
              f"(Morrell: {s['power_model_morrell_toe_deg']:.0f}°, "
              f"{s['power_model_morrell_shoulder_deg']:.0f}°) |",
@@ -164,7 +168,7 @@ def industrial_part(page, folder, outcomes):
         page.add(f"Cost: {rate:.3g} ball-steps/s alone on {t['threads']} threads, measured by "
                  f"resuming the run for its last {t['simulated_s']:.2f} s with nothing else "
                  f"running (`{t['command']}`): {t['wall_s']:.0f} s of wall time, so the whole "
-                 f"16 s take about {whole / 60:.0f} min on 2 cores "
+                 f"{s['end_time_s']:.0f} s take about {whole / 60:.0f} min on 2 cores "
                  f"(`millsim info` estimates {t['info_estimate_s'] / 60:.0f} min). The cached "
                  f"run itself took {s['wall_time_s'] / 60:.0f} min, sharing the two cores with "
                  "other runs.", "")

@@ -20,8 +20,11 @@ bool SphSystem::needs_rebuild() const {
   for (std::size_t i = 0; i < nf; ++i)
     if (bins_.separation(fluid_.position_m[i], fluid_at_build_[i]).squaredNorm() > limit2)
       return true;
+  // By the nearest image: a ball's boundary particles, which follow its centre across a
+  // periodic seam, have not moved when it wraps.
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    if ((walls_.position_m[w] - wall_at_build_[w]).squaredNorm() > limit2) return true;
+    if (bins_.separation(walls_.position_m[w], wall_at_build_[w]).squaredNorm() > limit2)
+      return true;
   return false;
 }
 
