@@ -166,8 +166,8 @@ def industrial_part(page, folder, outcomes):
         rate = t["ball_steps_per_s"]
         whole = s["steps"] * s["balls"] / rate
         page.add(f"Cost: {rate:.3g} ball-steps/s alone on {t['threads']} threads, measured by "
-                 f"resuming the run for its last {t['simulated_s']:.2f} s with nothing else "
-                 f"running (`{t['command']}`): {t['wall_s']:.0f} s of wall time, so the whole "
+                 f"continuing a copy of the run from its last checkpoint for {t['simulated_s']:.2f} s "
+                 f"with nothing else running (`{t['command']}`): {t['wall_s']:.0f} s of wall time, so the whole "
                  f"{s['end_time_s']:.0f} s take about {whole / 60:.0f} min on 2 cores "
                  f"(`millsim info` estimates {t['info_estimate_s'] / 60:.0f} min). The cached "
                  f"run itself took {s['wall_time_s'] / 60:.0f} min, sharing the two cores with "
