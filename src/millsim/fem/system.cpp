@@ -156,10 +156,18 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
     x_new_ = x_;
     v_new_ = v_;
   }
+  // A node's external force, and the mass damping of its motion relative to the rigid rotation.
+  auto external = [&](std::size_t n) -> Vec3 {
+    return mass_[n] * settings_.gravity_m_s2 + applied_load_N[n] + surface_load_[n];
+  };
+  auto damping_force = [&](std::size_t n) -> Vec3 {
+    if (!(alpha > 0.0)) return Vec3::Zero();
+    return -alpha * mass_[n] * (v_[n] - omega_now_rad_s * Vec3::UnitZ().cross(x_[n]));
+  };
   const std::size_t nodes = comm_ ? owned_nodes_.size() : nn;
   parallel_for(nodes, [&](std::size_t k) {
     const std::size_t n = comm_ ? static_cast<std::size_t>(owned_nodes_[k]) : k;
-    const Vec3 f_ext = mass_[n] * settings_.gravity_m_s2 + applied_load_N[n] + surface_load_[n];
+    const Vec3 f_ext = external(n);
     NodeWork& w = work_[n];
     w = NodeWork{};
     if (driven_[n]) {
@@ -168,10 +176,8 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
       a_[n] = (v_new_[n] - v_[n]) / dt_s;
       w.reaction = mass_[n] * a_[n] + f_int_[n] - f_ext;
     } else {
-      Vec3 f = f_ext - f_int_[n];
-      Vec3 f_damp = Vec3::Zero();
-      if (alpha > 0.0)
-        f_damp = -alpha * mass_[n] * (v_[n] - omega_now_rad_s * Vec3::UnitZ().cross(x_[n]));
+      const Vec3 f = f_ext - f_int_[n];
+      const Vec3 f_damp = damping_force(n);
       const Index p = tie_[n];
       if (p < 0) {
         a_[n] = (f + f_damp) / mass_[n];
@@ -179,10 +185,7 @@ void FeSystem::step(double dt_s, double angle_next_rad, double omega_now_rad_s) 
         // Tied across the seam: both nodes take the acceleration of their summed force and mass
         // (the same sums in either order, so the two stay equal to the bit).
         const auto q = static_cast<std::size_t>(p);
-        Vec3 fq =
-            mass_[q] * settings_.gravity_m_s2 + applied_load_N[q] + surface_load_[q] - f_int_[q];
-        if (alpha > 0.0)
-          fq += -alpha * mass_[q] * (v_[q] - omega_now_rad_s * Vec3::UnitZ().cross(x_[q]));
+        const Vec3 fq = (external(q) - f_int_[q]) + damping_force(q);
         a_[n] = ((f + f_damp) + fq) / (mass_[n] + mass_[q]);
       }
       if (axial_fixed_[n]) a_[n][2] = -v_[n][2] / dt_s;  // the roller's reaction: u_z, v_z = 0
